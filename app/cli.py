@@ -1,0 +1,145 @@
+"""The ``heavylift`` command line: evaluate, catalogue, reproduce.
+
+Human-readable tables by default, ``--json`` for machines. Bad input exits with status 2
+and one line on stderr naming the field and the reason.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+from app import __version__, cli_render
+from app.catalogue import ConfigurationSpec, build_configuration, load_catalogue
+from app.catalogue.reproduce import reproduce_prototype, reproduce_table7
+from app.physics.errors import DomainError
+from app.physics.evaluate import evaluate
+
+# Flags of `evaluate`, each a ConfigurationSpec field: (flag, type, help).
+_EVALUATE_FLAGS = (
+    ("topology", str, "Table 6 layout: +4 X4 +6 X6 CY6 PTX6 +8 X8 CX8 PTX8, or custom (file)"),
+    ("setup", str, 'EPU setup name, e.g. "Setup 4"'),
+    ("battery", str, 'battery name, e.g. "Maxamps 22Ah"'),
+    ("battery_count", int, "identical batteries in parallel"),
+    ("payload_kg", float, "payload (cargo) mass, kg"),
+    ("tilt_deg", float, "arm tilt of PTX6/PTX8, deg (0-45; default 20)"),
+    ("arm_length_m", float, "arm length, m (default 1.0: the 2 m platform)"),
+    ("dihedral_deg", float, "dihedral angle, deg"),
+    ("twr", float, "thrust-to-weight ratio for sizing (default 2)"),
+    ("equipment_kg", float, "mission equipment besides the landing gear, kg"),
+    ("propulsion_module_kg", float, "measured propulsion module mass replacing eq. 24, kg"),
+    ("coaxial_thrust_factor", float, "thrust of a coaxial rotor vs an isolated one (0.85)"),
+    ("altitude_m", float, "operating altitude above sea level, m"),
+    ("temperature_c", float, "air temperature, deg C (default ISA)"),
+    ("depth_of_discharge", float, "usable share of the battery energy (default 0.8)"),
+)
+
+
+class CliError(Exception):
+    """A usage problem reported like a DomainError."""
+
+
+def _parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="heavylift",
+        description="Configurator and design-space explorer for modular heavy-lift multirotors.",
+    )
+    parser.add_argument("--version", action="version", version=f"heavylift {__version__}")
+    commands = parser.add_subparsers(dest="command", required=True)
+
+    ev = commands.add_parser("evaluate", help="evaluate one configuration")
+    ev.add_argument("file", nargs="?", help="JSON file with configuration fields (flags override)")
+    ev.add_argument("--preset", help="start from a named configuration of the catalogue")
+    for name, kind, text in _EVALUATE_FLAGS:
+        ev.add_argument("--" + name.replace("_", "-"), dest=name, type=kind, help=text)
+    ev.add_argument("--json", action="store_true", help="print the Evaluation as JSON")
+
+    cat = commands.add_parser("catalogue", help="list EPU setups, batteries, modules")
+    cat.add_argument("--json", action="store_true", help="everything, with sources, as JSON")
+
+    rep = commands.add_parser("reproduce", help="reproduce the paper's design results")
+    rep.add_argument("what", choices=("table7", "prototype"))
+    rep.add_argument("--json", action="store_true")
+    return parser
+
+
+def _spec(args: argparse.Namespace, catalogue) -> ConfigurationSpec:
+    values: dict = {}
+    if args.preset:
+        values.update(catalogue.preset(args.preset))
+    if args.file:
+        path = Path(args.file)
+        try:
+            loaded = json.loads(path.read_text(encoding="utf-8"))
+        except FileNotFoundError:
+            raise CliError(f"file: {path} does not exist") from None
+        except json.JSONDecodeError as error:
+            raise CliError(f"file: {path} is not valid JSON ({error})") from None
+        if not isinstance(loaded, dict):
+            raise CliError(f"file: {path} must hold one JSON object")
+        values.update(loaded)
+    for name, _, _ in _EVALUATE_FLAGS:
+        if getattr(args, name) is not None:
+            values[name] = getattr(args, name)
+    return ConfigurationSpec.from_mapping(values)
+
+
+def _catalogue_data(catalogue) -> dict:
+    setups = []
+    for s in catalogue.setups.values():
+        m = s.model
+        setups.append({
+            "name": s.name, "motor": s.motor, "esc": s.esc, "propeller": s.propeller,
+            "propeller_diameter_m": s.propeller_diameter_m, "rotor_arm_kg": s.rotor_arm_kg,
+            "characterised": s.characterised,
+            "thrust_omega": list(m.thrust_omega.coefficients) if m else None,
+            "torque_omega": list(m.torque_omega.coefficients) if m else None,
+            "thrust_power": list(m.thrust_power.coefficients) if m else None,
+            "max_thrust_n": m.max_thrust_n if m else None,
+            "min_thrust_n": m.min_thrust_n if m else None,
+            "omega_max_rad_s": m.omega_max_rad_s if m else None,
+            "sources": dict(s.sources),
+        })
+    batteries = [{
+        "name": b.name, "cells": b.cells, "capacity_ah": b.capacity_ah, "c_rate": b.c_rate,
+        "mass_kg": b.mass_kg, "nominal_voltage_v": b.nominal_voltage_v,
+        "energy_wh": b.energy_wh, "max_current_a": b.max_current_a,
+        "specific_energy_wh_per_kg": b.specific_energy_wh_per_kg, "sources": dict(b.sources),
+    } for b in catalogue.batteries.values()]
+    mods = catalogue.modules
+    modules = {k: {"value": getattr(mods, k), "source": mods.sources.get(k, "")}
+               for k in mods.sources}
+    return {"setups": setups, "batteries": batteries, "modules": modules,
+            "configurations": list(catalogue.presets)}
+
+
+def _emit(payload, as_json: bool, render) -> None:
+    if as_json:
+        print(json.dumps(payload, indent=2, ensure_ascii=False, allow_nan=False))
+    else:
+        print(render(payload))
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = _parser().parse_args(argv)
+    try:
+        catalogue = load_catalogue()
+        if args.command == "evaluate":
+            result = evaluate(build_configuration(_spec(args, catalogue), catalogue)).to_dict()
+            _emit(result, args.json, cli_render.evaluation)
+        elif args.command == "catalogue":
+            _emit(_catalogue_data(catalogue), args.json, cli_render.catalogue)
+        elif args.what == "table7":
+            _emit(reproduce_table7(catalogue), args.json, cli_render.table7)
+        else:
+            _emit(reproduce_prototype(catalogue), args.json, cli_render.prototype)
+    except (DomainError, CliError) as error:
+        print(f"heavylift: error: {error}", file=sys.stderr)
+        return 2
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,115 @@
+"""Plain-text renderings for the command line: aligned tables, one screen each."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+
+
+def fmt(value, digits: int = 2) -> str:
+    """A number for a table: '-' for missing, fixed digits for floats."""
+    if value is None or (isinstance(value, float) and not math.isfinite(value)):
+        return "-"
+    if isinstance(value, float):
+        return f"{value:.{digits}f}"
+    return str(value)
+
+
+def table(headers: Sequence[str], rows: Sequence[Sequence[str]]) -> str:
+    """Left-aligned first column, right-aligned others."""
+    widths = [max(len(str(h)), *(len(str(r[i])) for r in rows)) if rows else len(str(h))
+              for i, h in enumerate(headers)]
+
+    def line(cells: Sequence[str]) -> str:
+        parts = [str(c).ljust(widths[0]) if i == 0 else str(c).rjust(widths[i])
+                 for i, c in enumerate(cells)]
+        return "  ".join(parts).rstrip()
+
+    rule = "  ".join("-" * w for w in widths)
+    return "\n".join([line(headers), rule, *(line(r) for r in rows)])
+
+
+def evaluation(ev: dict) -> str:
+    """The Evaluation JSON as a readable report."""
+    c, m, h, e, p, a = (ev[k] for k in ("configuration", "mass", "hover", "energy",
+                                       "propulsion", "allocation"))
+    title = (f"{c['topology']} · {c['setup']} · {c['battery']}"
+             + (f" × {c['battery_count']}" if " + " not in c["battery"] else "")
+             + f" · payload {fmt(c['payload_kg'], 1)} kg")
+    if c["topology"].startswith("PT"):
+        title += f" · tilt {fmt(c['tilt_deg'], 0)}°"
+    mass_rows = [
+        ["propulsion module", fmt(m["propulsion_kg"])],
+        ["energy module", fmt(m["energy_kg"])],
+        ["control module (avionics)", fmt(m["avionics_kg"])],
+        ["equipment (landing gear + mission)", fmt(m["equipment_kg"])],
+        ["payload", fmt(m["payload_kg"])],
+        ["take-off mass", fmt(m["total_kg"])],
+        [f"max take-off at TWR {fmt(c['twr'], 1)}", fmt(m["max_takeoff_kg"])],
+        ["payload capacity", fmt(m["payload_capacity_kg"])],
+    ]
+    perf_rows = [
+        ["hover power", f"{fmt(h['power_w'], 0)} W"],
+        ["hover thrust per rotor", f"{fmt(h['thrust_per_rotor_n'], 1)} N"],
+        ["hover speed", f"{fmt(h['omega_rad_s'], 1)} rad/s"],
+        ["throttle (speed / max speed)", fmt(h["throttle"])],
+        ["thrust / max thrust", fmt(h["thrust_fraction"])],
+        ["max thrust per rotor", f"{fmt(p['max_thrust_per_rotor_n'], 1)} N"],
+        ["battery capacity", f"{fmt(e['capacity_ah'], 1)} Ah at {fmt(e['voltage_v'], 1)} V"],
+        ["capacity ratio", f"{fmt(e['capacity_ratio_ah_per_kw'])} Ah/kW "
+                           f"(band {fmt(e['capacity_band_ah_per_kw'][0], 0)}-"
+                           f"{fmt(e['capacity_band_ah_per_kw'][1], 0)})"],
+        ["hover endurance", f"{fmt(e['endurance_min'], 1)} min "
+                            f"(depth of discharge {fmt(e['depth_of_discharge'] * 100, 0)} %)"],
+        ["hover current", f"{fmt(h['current_a'], 0)} A of {fmt(e['max_current_a'], 0)} A"],
+        ["allocation", f"rank {a['rank']}, {a['actuation_class']}"],
+    ]
+    verdict = "FEASIBLE" if ev["feasible"] else "NOT FEASIBLE"
+    lines = [title, "", table(["mass budget", "kg"], mass_rows), "",
+             table(["performance", "value"], perf_rows), "", f"verdict: {verdict}"]
+    lines += [f"  - {reason}" for reason in ev["reasons"]]
+    lines += [f"warning: {w}" for w in ev["warnings"]]
+    return "\n".join(lines)
+
+
+def table7(rows: list[dict]) -> str:
+    headers = ["setup", "N", "m paper", "m", "dev %", "m_PL paper", "m_PL", "dev kg",
+               "P paper kW", "P kW", "dev %", "cap Ah", "Ah/kW", "batteries"]
+    body = [[
+        r["setup"], r["n_rotors"],
+        fmt(r["paper"]["m_kg"], 1), fmt(r["computed"]["m_kg"], 1), fmt(r["deviation"]["m_pct"]),
+        fmt(r["paper"]["m_pl_kg"], 1), fmt(r["computed"]["m_pl_kg"], 1),
+        fmt(r["deviation"]["m_pl_kg"]),
+        fmt(r["paper"]["p_hover_kw"]), fmt(r["computed"]["p_hover_kw"]),
+        fmt(r["deviation"]["p_hover_pct"]),
+        fmt(r["computed"]["cap_ah"], 0), fmt(r["computed"]["capacity_ratio_ah_per_kw"]),
+        " + ".join(n.replace("Maxamps ", "") for n in r["batteries"]) + " (Maxamps)",
+    ] for r in rows]
+    return "Table 7 (TWR 2): paper beside computed\n\n" + table(headers, body)
+
+
+def prototype(result: dict) -> str:
+    rows = [[key.replace("_", " "), fmt(v["paper_payload_kg"], 1), fmt(v["payload_capacity_kg"]),
+             fmt(v["deviation_kg"])] for key, v in result.items()]
+    return ("Section 4.2 prototype (X4, Setup 4, Gens Ace Tattu 16Ah, TWR 2)\n\n"
+            + table(["energy module", "paper kg", "computed kg", "deviation kg"], rows))
+
+
+def catalogue(data: dict) -> str:
+    setups = [[s["name"], s["motor"], s["esc"], s["propeller"],
+               fmt(s["max_thrust_n"], 1), fmt(s["rotor_arm_kg"], 3),
+               "yes" if s["characterised"] else "no (no published fit)"]
+              for s in data["setups"]]
+    batteries = [[b["name"], b["cells"], fmt(b["capacity_ah"], 0), fmt(b["c_rate"], 0),
+                  fmt(b["mass_kg"], 3), fmt(b["specific_energy_wh_per_kg"], 0)]
+                 for b in data["batteries"]]
+    modules = [[k, fmt(v["value"], 3), v["source"]] for k, v in data["modules"].items()]
+    return "\n\n".join([
+        "EPU setups (Table 1; fits Tables 2-4)\n" + table(
+            ["setup", "motor", "ESC", "propeller", "f_max N", "arm kg", "characterised"], setups),
+        "Batteries (Table 5; 12S)\n" + table(
+            ["battery", "cells", "Ah", "C", "kg", "Wh/kg"], batteries),
+        "Modules\n" + table(["module", "kg", "source"], modules),
+        "Configurations: " + ", ".join(data["configurations"]),
+        "Every value's source: heavylift catalogue --json",
+    ])

@@ -1,0 +1,268 @@
+"""The vectorised evaluation core: sizing metrics for M configurations at once.
+
+Every configuration is a row of arrays; rotors are padded to K columns with a mask. One
+configuration is the M = 1 case (app.physics.evaluate builds that row), so there is one
+implementation of the arithmetic. Nothing here raises for an infeasible design: it sets
+bits in ``flags`` and NaN where a quantity does not exist (hover beyond maximum thrust,
+uncharacterised setup). :func:`reasons` turns the bits into sentences.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, fields
+
+import numpy as np
+
+from app.physics.energy import capacity_ratio_ah_per_kw, hover_endurance_min, usable_energy_wh
+from app.physics.mass import GRAVITY_M_S2, max_takeoff_kg
+from app.physics.propulsion import raw_omega_for_thrust, raw_power_for_thrust
+
+# Reasons a configuration is infeasible (bits of SizingResult.flags).
+UNCHARACTERISED = 1 << 0
+CANNOT_HOVER = 1 << 1
+OVER_MAX_TAKEOFF = 1 << 2
+HOVER_ABOVE_MAX_THRUST = 1 << 3
+HOVER_BELOW_MIN_THRUST = 1 << 4
+RATIO_BELOW_BAND = 1 << 5
+RATIO_ABOVE_BAND = 1 << 6
+HOVER_CURRENT_ABOVE_MAX = 1 << 7
+# Advisories (bits of SizingResult.warning_flags).
+FULL_THRUST_CURRENT_ABOVE_MAX = 1 << 0
+
+_TOL = 1e-9
+
+
+@dataclass(frozen=True)
+class SizingInputs:
+    """Arrays describing M configurations; shape (M,) unless noted (a constant may be an
+    ``np.broadcast_to`` view). SI units.
+
+    Rotors with equal hover share are grouped (one group for a symmetric layout):
+    share_values (M, J) hover thrust per rotor per newton of weight, share_counts (M, J)
+    how many rotors carry it (0 pads unused groups).
+    thrust_omega, thrust_power (M, 3): Table 2 and Table 4 coefficients (NaN if none).
+    max_thrust_n, min_thrust_n: characterised range per rotor at the reference density.
+    density_ratio: rho / rho_ref of the EPU measurements.
+    """
+
+    share_values: np.ndarray
+    share_counts: np.ndarray
+    thrust_omega: np.ndarray
+    thrust_power: np.ndarray
+    max_thrust_n: np.ndarray
+    min_thrust_n: np.ndarray
+    density_ratio: np.ndarray
+    propulsion_kg: np.ndarray
+    energy_kg: np.ndarray
+    avionics_kg: np.ndarray
+    equipment_kg: np.ndarray
+    payload_kg: np.ndarray
+    capacity_ah: np.ndarray
+    energy_wh: np.ndarray
+    voltage_v: np.ndarray
+    max_current_a: np.ndarray
+    twr: np.ndarray
+    depth_of_discharge: np.ndarray
+    band_low_ah_per_kw: np.ndarray
+    band_high_ah_per_kw: np.ndarray
+
+    @property
+    def size(self) -> int:
+        return int(self.share_values.shape[0])
+
+    def row(self, index: int) -> dict:
+        """One configuration's inputs as Python scalars (lists for per-group arrays)."""
+        return _row(self, _INPUT_FIELDS, index)
+
+
+@dataclass(frozen=True)
+class SizingResult:
+    """Metrics of M configurations; shape (M,) unless noted; NaN where undefined.
+
+    Per-rotor values are per share group, (M, J), in the order of SizingInputs.
+    """
+
+    total_kg: np.ndarray
+    empty_kg: np.ndarray
+    max_takeoff_kg: np.ndarray
+    payload_capacity_kg: np.ndarray
+    max_vertical_force_n: np.ndarray
+    omega_max_rad_s: np.ndarray
+    hover_power_w: np.ndarray
+    hover_thrust_n: np.ndarray  # the most loaded rotor
+    hover_omega_rad_s: np.ndarray  # the most loaded rotor
+    throttle: np.ndarray  # hover speed / maximum speed, most loaded rotor
+    thrust_fraction: np.ndarray  # hover thrust / maximum thrust, most loaded rotor
+    group_thrust_n: np.ndarray  # (M, J)
+    group_omega_rad_s: np.ndarray  # (M, J)
+    group_power_w: np.ndarray  # (M, J), one rotor of the group
+    hover_current_a: np.ndarray
+    full_thrust_current_a: np.ndarray
+    usable_energy_wh: np.ndarray
+    capacity_ratio_ah_per_kw: np.ndarray
+    endurance_min: np.ndarray
+    flags: np.ndarray
+    warning_flags: np.ndarray
+
+    @property
+    def feasible(self) -> np.ndarray:
+        return self.flags == 0
+
+    def row(self, index: int) -> dict:
+        """One configuration's metrics as Python scalars (lists for per-group arrays)."""
+        return _row(self, _RESULT_FIELDS, index)
+
+
+def _row(record, names: tuple[str, ...], index: int) -> dict:
+    return {name: getattr(record, name)[index].tolist() for name in names}
+
+
+_INPUT_FIELDS = tuple(f.name for f in fields(SizingInputs))
+_RESULT_FIELDS = tuple(f.name for f in fields(SizingResult))
+
+
+def size(inputs: SizingInputs) -> SizingResult:
+    """Mass, hover, energy and feasibility of every row of ``inputs``."""
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return _size(inputs)
+
+
+def _size(q: SizingInputs) -> SizingResult:
+    counts = q.share_counts
+    present = counts > 0
+    shares = np.where(present, q.share_values, 0.0)
+    sigma = q.density_ratio
+    sigma_col = sigma[:, None]
+    empty = q.propulsion_kg + q.energy_kg + q.avionics_kg + q.equipment_kg
+    total = empty + q.payload_kg
+    weight_n = total * GRAVITY_M_S2
+
+    f_max = sigma * q.max_thrust_n
+    max_share = shares.max(axis=1)
+    max_vertical = f_max / max_share
+    takeoff = max_takeoff_kg(max_vertical, q.twr)
+
+    group_thrust = shares * weight_n[:, None]
+    reference = group_thrust / sigma_col
+    active = present & (group_thrust > 0)
+    too_high = active & (reference > q.max_thrust_n[:, None] + _TOL)
+    too_low = active & (reference < q.min_thrust_n[:, None] - _TOL)
+    outside = too_high | too_low
+    usable = active & ~outside
+    group_omega = np.where(usable, raw_omega_for_thrust(q.thrust_omega[:, None, :], reference), 0.0)
+    group_power = np.where(
+        usable, sigma_col * raw_power_for_thrust(q.thrust_power[:, None, :], reference), 0.0
+    )
+    group_omega[outside] = np.nan
+    group_power[outside] = np.nan
+
+    hover_power = (group_power * counts).sum(axis=1)
+    rows = np.arange(shares.shape[0])
+    loaded = np.argmax(shares, axis=1)
+    hover_thrust = group_thrust[rows, loaded]
+    hover_omega = group_omega[rows, loaded]
+    omega_max = raw_omega_for_thrust(q.thrust_omega, q.max_thrust_n)
+    full_power = sigma * raw_power_for_thrust(q.thrust_power, q.max_thrust_n)
+    full_current = full_power * counts.sum(axis=1) / q.voltage_v
+    usable_wh = usable_energy_wh(q.energy_wh, q.depth_of_discharge)
+    ratio = capacity_ratio_ah_per_kw(q.capacity_ah, hover_power)
+    current = hover_power / q.voltage_v
+
+    uncharacterised = ~np.isfinite(q.thrust_omega[:, 0] + q.thrust_power[:, 0] + q.max_thrust_n)
+    cannot_hover = ~np.isfinite(max_share) & ~uncharacterised
+    sized = ~(uncharacterised | cannot_hover)
+    hovers = sized & ~outside.any(axis=1)
+    flags = (
+        UNCHARACTERISED * uncharacterised
+        + CANNOT_HOVER * cannot_hover
+        + OVER_MAX_TAKEOFF * (sized & (total > takeoff + _TOL))
+        + HOVER_ABOVE_MAX_THRUST * (sized & too_high.any(axis=1))
+        + HOVER_BELOW_MIN_THRUST * (sized & too_low.any(axis=1))
+        + RATIO_BELOW_BAND * (hovers & (ratio < q.band_low_ah_per_kw - _TOL))
+        + RATIO_ABOVE_BAND * (hovers & (ratio > q.band_high_ah_per_kw + _TOL))
+        + HOVER_CURRENT_ABOVE_MAX * (hovers & (current > q.max_current_a))
+    ).astype(np.int64)
+    warning_flags = (FULL_THRUST_CURRENT_ABOVE_MAX * (full_current > q.max_current_a)).astype(np.int64)
+    nan_unless_hover = np.where(hovers, 1.0, np.nan)
+    nan_unless_sized = np.where(sized, 1.0, np.nan)
+    return SizingResult(
+        total_kg=total,
+        empty_kg=empty,
+        max_takeoff_kg=takeoff,
+        payload_capacity_kg=takeoff - empty,
+        max_vertical_force_n=max_vertical,
+        omega_max_rad_s=omega_max,
+        hover_power_w=hover_power * nan_unless_hover,
+        hover_thrust_n=hover_thrust * nan_unless_sized,
+        hover_omega_rad_s=hover_omega * nan_unless_hover,
+        throttle=hover_omega / omega_max * nan_unless_hover,
+        thrust_fraction=hover_thrust / f_max * nan_unless_sized,
+        group_thrust_n=group_thrust,
+        group_omega_rad_s=group_omega,
+        group_power_w=group_power,
+        hover_current_a=current * nan_unless_hover,
+        full_thrust_current_a=full_current,
+        usable_energy_wh=np.broadcast_to(usable_wh, total.shape),
+        capacity_ratio_ah_per_kw=ratio * nan_unless_hover,
+        endurance_min=hover_endurance_min(usable_wh, hover_power) * nan_unless_hover,
+        flags=flags,
+        warning_flags=warning_flags,
+    )
+
+
+def reasons(r: dict, q: dict) -> list[str]:
+    """Why a configuration is infeasible, in sentences with its numbers (empty if feasible).
+
+    r: ``SizingResult.row(i)``; q: ``SizingInputs.row(i)``.
+    """
+    flags = r["flags"]
+    twr = q["twr"]
+    out: list[str] = []
+    if flags & UNCHARACTERISED:
+        out.append("the EPU setup is uncharacterised: no thrust and power fits to size it with")
+    if flags & CANNOT_HOVER:
+        out.append("the rotors cannot produce a pure vertical force with zero moment")
+    if flags & OVER_MAX_TAKEOFF:
+        out.append(
+            f"take-off mass {r['total_kg']:.1f} kg exceeds the {r['max_takeoff_kg']:.1f} kg "
+            f"allowed at TWR {twr:g}: hover needs {100 * r['thrust_fraction']:.0f} % of maximum "
+            f"thrust, at most {100 / twr:.0f} %"
+        )
+    if flags & HOVER_ABOVE_MAX_THRUST:
+        out.append(
+            f"hover needs {r['hover_thrust_n']:.1f} N per rotor, more than the "
+            f"{q['max_thrust_n'] * q['density_ratio']:.1f} N maximum thrust"
+        )
+    if flags & HOVER_BELOW_MIN_THRUST:
+        out.append(
+            f"hover needs only {r['hover_thrust_n']:.1f} N per rotor, below the characterised "
+            f"range that starts at {q['min_thrust_n'] * q['density_ratio']:.1f} N"
+        )
+    band = f"{q['band_low_ah_per_kw']:g}-{q['band_high_ah_per_kw']:g} Ah/kW band"
+    if flags & RATIO_BELOW_BAND:
+        out.append(
+            f"capacity ratio {r['capacity_ratio_ah_per_kw']:.1f} Ah/kW is below the {band}: "
+            "too little battery for the hover power"
+        )
+    if flags & RATIO_ABOVE_BAND:
+        out.append(
+            f"capacity ratio {r['capacity_ratio_ah_per_kw']:.1f} Ah/kW is above the {band}: "
+            "the battery mass buys little endurance"
+        )
+    if flags & HOVER_CURRENT_ABOVE_MAX:
+        out.append(
+            f"hover draws {r['hover_current_a']:.0f} A, more than the battery pack's "
+            f"{q['max_current_a']:.0f} A continuous rating"
+        )
+    return out
+
+
+def advisories(r: dict, q: dict) -> list[str]:
+    """Warnings that do not make a configuration infeasible (r, q as for :func:`reasons`)."""
+    out: list[str] = []
+    if r["warning_flags"] & FULL_THRUST_CURRENT_ABOVE_MAX:
+        out.append(
+            f"full thrust draws {r['full_thrust_current_a']:.0f} A, more than the "
+            f"battery pack's {q['max_current_a']:.0f} A continuous rating"
+        )
+    return out

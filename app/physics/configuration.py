@@ -1,0 +1,75 @@
+"""A configuration: which modules are assembled and how, in domain objects."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+from app.physics import validation as check
+from app.physics.atmosphere import Conditions
+from app.physics.energy import (
+    CAPACITY_RATIO_BAND_AH_PER_KW,
+    DEFAULT_DEPTH_OF_DISCHARGE,
+    BatteryPack,
+)
+from app.physics.errors import DomainError
+from app.physics.geometry import Layout
+from app.physics.mass import ModuleMasses
+from app.physics.propulsion import EPUSetup
+
+DEFAULT_TWR = 2.0
+"""Thrust-to-weight ratio of Table 7 and section 4.2."""
+MAX_BATTERIES = 16
+
+
+@dataclass(frozen=True)
+class Configuration:
+    """One assembled aircraft and the conditions it is judged in.
+
+    pack: the energy module's batteries (BatteryPack.of(battery, count) for n alike).
+    payload_kg: cargo (liquid, seed, parcels), the paper's m_PL; equipment_kg: mission
+    equipment (tank, pump, spreader) carried in addition to the landing gear of
+    ``modules``; propulsion_module_kg: a measured propulsion module mass replacing
+    eq. 24 (e.g. the 8.7 kg of the section 4.2 prototype), None to use eq. 24.
+    """
+
+    layout: Layout
+    setup: EPUSetup
+    pack: BatteryPack
+    modules: ModuleMasses
+    payload_kg: float = 0.0
+    twr: float = DEFAULT_TWR
+    equipment_kg: float = 0.0
+    propulsion_module_kg: float | None = None
+    conditions: Conditions = field(default_factory=Conditions)
+    depth_of_discharge: float = DEFAULT_DEPTH_OF_DISCHARGE
+    capacity_band_ah_per_kw: tuple[float, float] = CAPACITY_RATIO_BAND_AH_PER_KW
+    name: str = ""
+
+    def __post_init__(self) -> None:
+        if self.battery_count > MAX_BATTERIES:
+            raise DomainError(
+                f"at most {MAX_BATTERIES} batteries fit the energy module, got {self.battery_count}",
+                field="battery_count",
+            )
+        numbers = {
+            "payload_kg": check.non_negative(self.payload_kg, "payload_kg"),
+            "twr": check.in_range(self.twr, "twr", 1.0, 10.0),
+            "equipment_kg": check.non_negative(self.equipment_kg, "equipment_kg"),
+            "depth_of_discharge": check.in_range(
+                self.depth_of_discharge, "depth_of_discharge", 0.05, 1.0
+            ),
+        }
+        if self.propulsion_module_kg is not None:
+            numbers["propulsion_module_kg"] = check.positive(
+                self.propulsion_module_kg, "propulsion_module_kg"
+            )
+        for name, value in numbers.items():
+            object.__setattr__(self, name, value)
+        low, high = (check.positive(v, "capacity_band_ah_per_kw") for v in self.capacity_band_ah_per_kw)
+        if low >= high:
+            raise DomainError("the band's lower end must be below its upper end",
+                              field="capacity_band_ah_per_kw")
+
+    @property
+    def battery_count(self) -> int:
+        return self.pack.count

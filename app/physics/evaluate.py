@@ -1,0 +1,342 @@
+"""One configuration -> one Evaluation, through the vectorised core at M = 1.
+
+:func:`evaluate` adds what only a single configuration needs (rotor list, allocation
+matrix at the hover point, sentences); the numbers come from :func:`app.physics.batch.size`,
+the same code that sizes a million configurations in :func:`evaluate_many`.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import asdict, dataclass
+from functools import lru_cache
+
+import numpy as np
+
+from app.physics import batch
+from app.physics.allocation import WRENCH_ROWS, allocation_matrix, rank
+from app.physics.configuration import Configuration
+from app.physics.hover import HoverShares, hover_thrust_shares
+from app.physics.mass import energy_module_kg, propulsion_module_kg
+
+_NAN3 = (math.nan, math.nan, math.nan)
+
+
+@dataclass(frozen=True)
+class MassBudget:
+    """Module masses (eq. 19, 24, 26) and TWR sizing (eq. 20), kg."""
+
+    total_kg: float
+    payload_kg: float
+    propulsion_kg: float
+    energy_kg: float
+    avionics_kg: float
+    equipment_kg: float
+    empty_kg: float
+    max_takeoff_kg: float
+    payload_capacity_kg: float
+
+
+@dataclass(frozen=True)
+class PropulsionSummary:
+    setup: str
+    rotor_count: int
+    max_thrust_per_rotor_n: float  # at the operating air density
+    max_vertical_force_n: float  # along the hover allocation, zero moment
+    omega_max_rad_s: float
+    air_density_kg_m3: float
+    density_ratio: float  # operating / measured density
+
+
+@dataclass(frozen=True)
+class Hover:
+    """Hover at the configuration's take-off mass. Scalars are the most loaded rotor's."""
+
+    power_w: float
+    thrust_per_rotor_n: float
+    omega_rad_s: float
+    throttle: float  # omega / omega_max
+    thrust_fraction: float  # thrust / maximum thrust
+    current_a: float
+    rotor_thrust_n: list[float]
+    rotor_omega_rad_s: list[float]
+    rotor_power_w: list[float]
+
+
+@dataclass(frozen=True)
+class Energy:
+    capacity_ah: float
+    voltage_v: float
+    energy_wh: float
+    usable_energy_wh: float
+    depth_of_discharge: float
+    capacity_ratio_ah_per_kw: float
+    capacity_band_ah_per_kw: tuple[float, float]
+    endurance_min: float
+    max_current_a: float
+    full_thrust_current_a: float
+
+
+@dataclass(frozen=True)
+class Allocation:
+    """Gamma_B at the hover operating point (secant k_f, k_tau), rows f_x..tau_psi."""
+
+    matrix: list[list[float]]
+    rows: tuple[str, ...]
+    rank: int
+    fully_actuated: bool
+    actuation_class: str
+    k_f: list[float]
+    k_tau: list[float]
+
+
+@dataclass(frozen=True)
+class RotorInfo:
+    position_m: list[float]
+    axis: list[float]
+    spin: str
+
+
+@dataclass(frozen=True)
+class Evaluation:
+    configuration: dict
+    mass: MassBudget
+    propulsion: PropulsionSummary
+    hover: Hover
+    energy: Energy
+    allocation: Allocation
+    rotors: list[RotorInfo]
+    feasible: bool
+    reasons: list[str]
+    warnings: list[str]
+    sources: dict[str, str]
+
+    def to_dict(self) -> dict:
+        """JSON-ready: NaN becomes None, tuples become lists."""
+        return _jsonable(asdict(self))
+
+
+def _jsonable(value):
+    if isinstance(value, dict):
+        return {k: _jsonable(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_jsonable(v) for v in value]
+    if isinstance(value, float) and not math.isfinite(value):
+        return None
+    if isinstance(value, np.generic):
+        return _jsonable(value.item())
+    return value
+
+
+_SCALAR_INPUTS = (
+    "max_thrust_n", "min_thrust_n", "density_ratio", "propulsion_kg", "energy_kg",
+    "avionics_kg", "equipment_kg", "payload_kg", "capacity_ah", "energy_wh", "voltage_v",
+    "max_current_a", "twr", "depth_of_discharge", "band_low_ah_per_kw", "band_high_ah_per_kw",
+)
+
+
+def inputs_for(configurations: Sequence[Configuration]) -> batch.SizingInputs:
+    """Arrays for the vectorised core from a list of configurations."""
+    count = len(configurations)
+    groups = [_shares(c) for c in configurations]
+    width = max(g.values.size for g in groups)
+    share_values = np.zeros((count, width))
+    share_counts = np.zeros((count, width))
+    coefficients = np.empty((count, 2, 3))
+    scalars = np.empty((count, len(_SCALAR_INPUTS)))
+    for i, (c, g) in enumerate(zip(configurations, groups, strict=True)):
+        share_values[i, : g.values.size] = g.values
+        share_counts[i, : g.counts.size] = g.counts
+        model = c.setup.model
+        if model is None:
+            coefficients[i] = math.nan
+            limits = (math.nan, math.nan, 1.0)
+        else:
+            coefficients[i] = (model.thrust_omega.coefficients, model.thrust_power.coefficients)
+            limits = (
+                model.max_thrust_n,
+                model.min_thrust_n,
+                c.conditions.air_density_kg_m3 / model.reference_density_kg_m3,
+            )
+        propulsion = (
+            c.propulsion_module_kg
+            if c.propulsion_module_kg is not None
+            else propulsion_module_kg(
+                c.modules.propulsion_central_kg, c.setup.rotor_arm_kg, c.layout.rotor_count
+            )
+        )
+        pack = c.pack
+        scalars[i] = (
+            *limits,
+            propulsion,
+            energy_module_kg(c.modules.energy_central_kg, pack.mass_kg,
+                             c.modules.battery_case_kg, pack.count),
+            c.modules.avionics_kg,
+            c.modules.landing_gear_kg + c.equipment_kg,
+            c.payload_kg,
+            pack.capacity_ah,
+            pack.energy_wh,
+            pack.voltage_v,
+            pack.max_current_a,
+            c.twr,
+            c.depth_of_discharge,
+            *c.capacity_band_ah_per_kw,
+        )
+    columns = {name: scalars[:, k] for k, name in enumerate(_SCALAR_INPUTS)}
+    return batch.SizingInputs(
+        share_values=share_values,
+        share_counts=share_counts,
+        thrust_omega=coefficients[:, 0],
+        thrust_power=coefficients[:, 1],
+        **columns,
+    )
+
+
+def _shares(c: Configuration) -> HoverShares:
+    if c.setup.model is None:
+        n = c.layout.rotor_count
+        return HoverShares(np.full(n, np.nan), np.full(1, np.nan), np.array([n]), np.zeros(n, int))
+    return hover_thrust_shares(c.layout, c.setup.model.torque_per_thrust_m)
+
+
+def evaluate_many(configurations: Sequence[Configuration]) -> batch.SizingResult:
+    """Sizing metrics of many configurations, vectorised."""
+    return batch.size(inputs_for(configurations))
+
+
+def evaluate(configuration: Configuration) -> Evaluation:
+    """Everything heavylift says about one configuration.
+
+    Raises UncharacterisedError for a setup without fits; infeasible designs are
+    returned with ``feasible`` False and the reasons.
+    """
+    c = configuration
+    model = c.setup.require_model()
+    inputs = inputs_for([c])
+    result = batch.size(inputs)
+    r, q = result.row(0), inputs.row(0)
+    sigma = q["density_ratio"]
+    n = c.layout.rotor_count
+    group = hover_thrust_shares(c.layout, model.torque_per_thrust_m).group
+    rotor_thrust = np.asarray(r["group_thrust_n"])[group]
+    omega = np.asarray(r["group_omega_rad_s"])[group]
+    rotor_power = np.asarray(r["group_power_w"])[group]
+
+    operating = np.where(np.isfinite(omega) & (omega > 0), omega, model.omega_max_rad_s)
+    k_f = np.asarray(model.thrust_n(operating, sigma)) / operating**2
+    k_tau = np.asarray(model.drag_torque_nm(operating, sigma)) / operating**2
+    gamma = allocation_matrix(c.layout, k_f, k_tau)
+    gamma_rank = rank(gamma)
+
+    warnings = batch.advisories(r, q) + _estimate_warnings(c)
+    return Evaluation(
+        configuration=_summary(c),
+        mass=MassBudget(
+            total_kg=r["total_kg"],
+            payload_kg=c.payload_kg,
+            propulsion_kg=q["propulsion_kg"],
+            energy_kg=q["energy_kg"],
+            avionics_kg=q["avionics_kg"],
+            equipment_kg=q["equipment_kg"],
+            empty_kg=r["empty_kg"],
+            max_takeoff_kg=r["max_takeoff_kg"],
+            payload_capacity_kg=r["payload_capacity_kg"],
+        ),
+        propulsion=PropulsionSummary(
+            setup=c.setup.name,
+            rotor_count=n,
+            max_thrust_per_rotor_n=model.max_thrust_n * sigma,
+            max_vertical_force_n=r["max_vertical_force_n"],
+            omega_max_rad_s=r["omega_max_rad_s"],
+            air_density_kg_m3=c.conditions.air_density_kg_m3,
+            density_ratio=sigma,
+        ),
+        hover=Hover(
+            power_w=r["hover_power_w"],
+            thrust_per_rotor_n=r["hover_thrust_n"],
+            omega_rad_s=r["hover_omega_rad_s"],
+            throttle=r["throttle"],
+            thrust_fraction=r["thrust_fraction"],
+            current_a=r["hover_current_a"],
+            rotor_thrust_n=rotor_thrust.tolist(),
+            rotor_omega_rad_s=omega.tolist(),
+            rotor_power_w=rotor_power.tolist(),
+        ),
+        energy=Energy(
+            capacity_ah=q["capacity_ah"],
+            voltage_v=q["voltage_v"],
+            energy_wh=q["energy_wh"],
+            usable_energy_wh=r["usable_energy_wh"],
+            depth_of_discharge=c.depth_of_discharge,
+            capacity_ratio_ah_per_kw=r["capacity_ratio_ah_per_kw"],
+            capacity_band_ah_per_kw=tuple(c.capacity_band_ah_per_kw),
+            endurance_min=r["endurance_min"],
+            max_current_a=q["max_current_a"],
+            full_thrust_current_a=r["full_thrust_current_a"],
+        ),
+        allocation=Allocation(
+            matrix=gamma.tolist(),
+            rows=WRENCH_ROWS,
+            rank=gamma_rank,
+            fully_actuated=gamma_rank == 6,
+            actuation_class="fully actuated" if gamma_rank == 6 else "underactuated",
+            k_f=k_f.tolist(),
+            k_tau=k_tau.tolist(),
+        ),
+        rotors=[
+            RotorInfo(position_m=list(rotor.position_m), axis=list(rotor.axis), spin=rotor.spin)
+            for rotor in c.layout.rotors
+        ],
+        feasible=bool(result.feasible[0]),
+        reasons=batch.reasons(r, q),
+        warnings=warnings,
+        sources=_sources(c),
+    )
+
+
+def _summary(c: Configuration) -> dict:
+    return {
+        "name": c.name,
+        "topology": c.layout.topology,
+        "setup": c.setup.name,
+        "battery": c.pack.name,
+        "battery_count": c.battery_count,
+        "payload_kg": c.payload_kg,
+        "tilt_deg": c.layout.tilt_deg,
+        "arm_length_m": c.layout.arm_length_m,
+        "dihedral_deg": c.layout.dihedral_deg,
+        "twr": c.twr,
+        "equipment_kg": c.equipment_kg,
+        "propulsion_module_kg": c.propulsion_module_kg,
+        "altitude_m": c.conditions.altitude_m,
+        "temperature_c": c.conditions.temperature_c,
+        "depth_of_discharge": c.depth_of_discharge,
+        "coaxial_thrust_factor": c.layout.coaxial_thrust_factor if c.layout.coaxial else None,
+    }
+
+
+def _sources(c: Configuration) -> dict[str, str]:
+    return dict(_catalogue_sources(c.setup, c.pack, c.modules))
+
+
+@lru_cache(maxsize=1024)
+def _catalogue_sources(setup, pack, modules) -> dict[str, str]:
+    out = {f"setup.{k}": v for k, v in setup.sources.items()}
+    for battery in dict.fromkeys(pack.batteries):
+        out.update({f"battery.{battery.name}.{k}": v for k, v in battery.sources.items()})
+    out.update({f"modules.{k}": v for k, v in modules.sources.items()})
+    return out
+
+
+def _estimate_warnings(c: Configuration) -> list[str]:
+    out = []
+    source = c.setup.sources.get("max_thrust_n", "")
+    if source.lower().startswith("estimate"):
+        out.append(f"the maximum thrust of {c.setup.name} is an estimate ({source})")
+    if c.layout.coaxial:
+        out.append(
+            f"coaxial rotors are taken at {c.layout.coaxial_thrust_factor:.0%} of an isolated "
+            "rotor's thrust (an estimate; the paper gives no number)"
+        )
+    return out

@@ -1,0 +1,313 @@
+"""Rotor layouts of Table 6 and custom ones, positions and axes per eq. 11-12.
+
+Body frame: X forward, Y left, Z up. Arm angle chi_i is measured from X_B towards Y_B
+(counter-clockwise seen from above). Each rotor's axis is
+
+    eta_i = R_z(chi_i) R_y(beta_i) R_x(gamma_i) e3            (eq. 12)
+
+with active right-handed rotations: the dihedral beta about the arm's Y axis (positive
+leans the axis outwards, away from the centre) and the tilt gamma about the arm axis X_R
+(positive leans the axis towards -Y_R, clockwise seen from above). The position is
+xi_i = R_z(chi_i) [l, 0, 0] (eq. 11); coaxial pairs add +-h/2 along Z_B.
+
+Spin is "cw" or "ccw" as seen from the thrust side (from above for a lift rotor). A
+rotor's drag torque acts on the body along +axis for "cw" and along -axis for "ccw"
+(the paper's sign: k_tau positive for CW rotors).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from functools import cached_property, lru_cache
+from typing import Literal
+
+import numpy as np
+
+from app.physics import validation as check
+from app.physics.errors import DomainError, UnknownNameError
+
+Spin = Literal["cw", "ccw"]
+
+DEFAULT_ARM_LENGTH_M = 1.0
+"""The 2 m motor-to-motor platform diameter of section 3.1 means l = 1.0 m."""
+DEFAULT_COAXIAL_SPACING_M = 0.2
+"""Vertical distance between the two rotors of a coaxial pair (estimate; not in the paper)."""
+DEFAULT_COAXIAL_THRUST_FACTOR = 0.85
+"""Thrust of each coaxial rotor relative to an isolated one at the same speed and power.
+
+Estimate: the paper cites coaxial losses (refs. 43-45) without a number; 0.85 sits in the
+range those studies report for the pair. Adjustable per configuration.
+"""
+MAX_TILT_DEG = 45.0
+MAX_DIHEDRAL_DEG = 30.0
+
+
+@dataclass(frozen=True)
+class TopologySpec:
+    """One column of Table 6: arm angles, whether arms carry coaxial pairs or are tilted."""
+
+    name: str
+    arm_angles_deg: tuple[float, ...]
+    coaxial: bool = False
+    tilted: bool = False
+    description: str = ""
+
+    @property
+    def rotor_count(self) -> int:
+        return len(self.arm_angles_deg) * (2 if self.coaxial else 1)
+
+
+def _ring(count: int, offset_deg: float) -> tuple[float, ...]:
+    return tuple(offset_deg + k * 360.0 / count for k in range(count))
+
+
+TOPOLOGIES: dict[str, TopologySpec] = {
+    spec.name: spec
+    for spec in (
+        TopologySpec("+4", _ring(4, 0.0), description="planar quadrotor, arm on X_B"),
+        TopologySpec("X4", _ring(4, 45.0), description="planar quadrotor, X_B between arms"),
+        TopologySpec("+6", _ring(6, 0.0), description="planar hexarotor, arm on X_B"),
+        TopologySpec("X6", _ring(6, 30.0), description="planar hexarotor, X_B between arms"),
+        TopologySpec("CY6", (60.0, 180.0, 300.0), coaxial=True,
+                     description="coaxial Y: three arms, two rotors each"),
+        TopologySpec("PTX6", _ring(6, 30.0), tilted=True,
+                     description="X6 with passively tilted arms, tilt alternating in sign"),
+        TopologySpec("+8", _ring(8, 0.0), description="planar octorotor, arm on X_B"),
+        TopologySpec("X8", _ring(8, 22.5), description="planar octorotor, X_B between arms"),
+        TopologySpec("CX8", _ring(4, 45.0), coaxial=True,
+                     description="coaxial X: four arms, two rotors each"),
+        TopologySpec("PTX8", _ring(8, 22.5), tilted=True,
+                     description="X8 with passively tilted arms, tilt alternating in sign"),
+    )
+}
+
+
+@dataclass(frozen=True)
+class Rotor:
+    """One EPU: where it sits, where it pushes, how it spins.
+
+    position_m: body frame, m. axis: unit thrust direction in the body frame.
+    thrust_factor: thrust relative to an isolated rotor at the same speed and power
+    (1 for an isolated rotor, the coaxial factor for each rotor of a coaxial pair).
+    """
+
+    position_m: tuple[float, float, float]
+    axis: tuple[float, float, float]
+    spin: Spin
+    thrust_factor: float = 1.0
+
+    def __post_init__(self) -> None:
+        check.vector3(self.position_m, "position_m")
+        axis = np.asarray(check.vector3(self.axis, "axis"))
+        norm = float(np.linalg.norm(axis))
+        if norm < 1e-9:
+            raise DomainError("rotor axis must not be the zero vector", field="axis")
+        if abs(norm - 1.0) > 1e-9:
+            object.__setattr__(self, "axis", tuple(float(a) for a in axis / norm))
+        if self.spin not in ("cw", "ccw"):
+            raise DomainError(f"spin must be 'cw' or 'ccw', got {self.spin!r}", field="spin")
+        check.in_range(self.thrust_factor, "thrust_factor", 0.01, 1.0)
+
+    @property
+    def spin_sign(self) -> int:
+        """+1 for cw (drag torque on the body along +axis), -1 for ccw."""
+        return 1 if self.spin == "cw" else -1
+
+
+@dataclass(frozen=True)
+class Layout:
+    """An assembled propulsion geometry: a Table 6 topology or a custom list of rotors."""
+
+    topology: str
+    rotors: tuple[Rotor, ...]
+    arm_length_m: float = DEFAULT_ARM_LENGTH_M
+    tilt_deg: float = 0.0
+    dihedral_deg: float = 0.0
+    coaxial_spacing_m: float = 0.0
+    coaxial_thrust_factor: float = 1.0
+
+    def __post_init__(self) -> None:
+        if len(self.rotors) == 0:
+            raise DomainError("a layout needs at least one rotor", field="rotors")
+
+    def __hash__(self) -> int:  # layouts key caches: hash the nested tuples once
+        cached = self.__dict__.get("_hash")
+        if cached is None:
+            cached = hash((self.topology, self.rotors, self.arm_length_m, self.tilt_deg,
+                           self.dihedral_deg, self.coaxial_spacing_m, self.coaxial_thrust_factor))
+            self.__dict__["_hash"] = cached
+        return cached
+
+    @property
+    def rotor_count(self) -> int:
+        return len(self.rotors)
+
+    @property
+    def coaxial(self) -> bool:
+        return self.topology in TOPOLOGIES and TOPOLOGIES[self.topology].coaxial
+
+    @cached_property
+    def positions_m(self) -> np.ndarray:
+        """(N, 3) rotor positions, body frame, m."""
+        return _readonly([r.position_m for r in self.rotors])
+
+    @cached_property
+    def axes(self) -> np.ndarray:
+        """(N, 3) unit thrust directions, body frame."""
+        return _readonly([r.axis for r in self.rotors])
+
+    @cached_property
+    def moment_arms(self) -> np.ndarray:
+        """(N, 3) xi_i x eta_i: moment per unit thrust along each axis, m (eq. 14)."""
+        p, a = self.positions_m, self.axes
+        arms = np.stack([
+            p[:, 1] * a[:, 2] - p[:, 2] * a[:, 1],
+            p[:, 2] * a[:, 0] - p[:, 0] * a[:, 2],
+            p[:, 0] * a[:, 1] - p[:, 1] * a[:, 0],
+        ], axis=1)
+        arms.setflags(write=False)
+        return arms
+
+    @cached_property
+    def spin_signs(self) -> np.ndarray:
+        """(N,) +1 cw, -1 ccw."""
+        return _readonly([r.spin_sign for r in self.rotors])
+
+    @cached_property
+    def thrust_factors(self) -> np.ndarray:
+        """(N,) thrust relative to an isolated rotor (coaxial interference)."""
+        return _readonly([r.thrust_factor for r in self.rotors])
+
+
+def _readonly(rows: list) -> np.ndarray:
+    array = np.array(rows, dtype=float)
+    array.setflags(write=False)
+    return array
+
+
+def rotor_axis(chi_rad: float, dihedral_rad: float, tilt_rad: float) -> np.ndarray:
+    """eta = R_z(chi) R_y(beta) R_x(gamma) e3 (eq. 12), written out."""
+    sb, cb = math.sin(dihedral_rad), math.cos(dihedral_rad)
+    sg, cg = math.sin(tilt_rad), math.cos(tilt_rad)
+    sc, cc = math.sin(chi_rad), math.cos(chi_rad)
+    x, y, z = sb * cg, -sg, cb * cg
+    return np.array([cc * x - sc * y, sc * x + cc * y, z])
+
+
+def topology_spec(name: str) -> TopologySpec:
+    """The Table 6 entry called ``name`` (case-insensitive)."""
+    for key, spec in TOPOLOGIES.items():
+        if key.lower() == str(name).strip().lower():
+            return spec
+    known = ", ".join(TOPOLOGIES)
+    raise UnknownNameError(f"unknown topology {name!r}; known: {known}", field="topology")
+
+
+def build_layout(
+    topology: str,
+    arm_length_m: float = DEFAULT_ARM_LENGTH_M,
+    tilt_deg: float = 0.0,
+    dihedral_deg: float = 0.0,
+    coaxial_spacing_m: float = DEFAULT_COAXIAL_SPACING_M,
+    coaxial_thrust_factor: float = DEFAULT_COAXIAL_THRUST_FACTOR,
+) -> Layout:
+    """The rotors of a Table 6 topology. Cached: layouts are immutable."""
+    spec = topology_spec(topology)
+    arm_length_m = check.in_range(arm_length_m, "arm_length_m", 0.1, 5.0, "m")
+    tilt_deg = check.in_range(tilt_deg, "tilt_deg", 0.0, MAX_TILT_DEG, "deg")
+    if tilt_deg and not spec.tilted:
+        raise DomainError(
+            f"tilt applies to the passively tilted layouts PTX6 and PTX8, not {spec.name}",
+            field="tilt_deg",
+        )
+    dihedral_deg = check.in_range(
+        dihedral_deg, "dihedral_deg", -MAX_DIHEDRAL_DEG, MAX_DIHEDRAL_DEG, "deg"
+    )
+    if spec.coaxial:
+        coaxial_spacing_m = check.in_range(coaxial_spacing_m, "coaxial_spacing_m", 0.0, 1.0, "m")
+        coaxial_thrust_factor = check.in_range(
+            coaxial_thrust_factor, "coaxial_thrust_factor", 0.3, 1.0
+        )
+    else:
+        coaxial_spacing_m, coaxial_thrust_factor = 0.0, 1.0
+    return _cached_layout(
+        spec.name, arm_length_m, tilt_deg, dihedral_deg, coaxial_spacing_m, coaxial_thrust_factor
+    )
+
+
+@lru_cache(maxsize=4096)
+def _cached_layout(
+    name: str,
+    arm_length_m: float,
+    tilt_deg: float,
+    dihedral_deg: float,
+    coaxial_spacing_m: float,
+    coaxial_thrust_factor: float,
+) -> Layout:
+    spec = TOPOLOGIES[name]
+    beta = math.radians(dihedral_deg)
+    rotors: list[Rotor] = []
+    for k, chi_deg in enumerate(spec.arm_angles_deg):
+        chi = math.radians(chi_deg)
+        arm_tip = arm_length_m * np.array([math.cos(chi), math.sin(chi), 0.0])  # eq. 11
+        if spec.coaxial:
+            top: Spin = "ccw" if k % 2 == 0 else "cw"
+            bottom: Spin = "cw" if top == "ccw" else "ccw"
+            axis = rotor_axis(chi, beta, 0.0)
+            for dz, spin in ((coaxial_spacing_m / 2, top), (-coaxial_spacing_m / 2, bottom)):
+                rotors.append(_rotor(arm_tip + [0.0, 0.0, dz], axis, spin, coaxial_thrust_factor))
+        else:
+            gamma = math.radians(tilt_deg) * (1 if k % 2 == 0 else -1)
+            spin = "ccw" if k % 2 == 0 else "cw"
+            rotors.append(_rotor(arm_tip, rotor_axis(chi, beta, gamma), spin, 1.0))
+    return Layout(
+        topology=name,
+        rotors=tuple(rotors),
+        arm_length_m=arm_length_m,
+        tilt_deg=tilt_deg,
+        dihedral_deg=dihedral_deg,
+        coaxial_spacing_m=coaxial_spacing_m,
+        coaxial_thrust_factor=coaxial_thrust_factor,
+    )
+
+
+def _rotor(position: np.ndarray, axis: np.ndarray, spin: Spin, thrust_factor: float) -> Rotor:
+    return Rotor(
+        position_m=tuple(float(v) for v in position),
+        axis=tuple(float(v) for v in axis),
+        spin=spin,
+        thrust_factor=thrust_factor,
+    )
+
+
+def custom_layout(rotors: list[dict] | tuple[Rotor, ...]) -> Layout:
+    """A layout from rotors given as Rotor objects or dicts {position_m, axis, spin}."""
+    if rotors is None or len(rotors) == 0:
+        raise DomainError("a custom layout needs at least one rotor", field="rotors")
+    built: list[Rotor] = []
+    for i, item in enumerate(rotors):
+        if isinstance(item, Rotor):
+            built.append(item)
+            continue
+        if not isinstance(item, dict):
+            raise DomainError("each rotor must be {position_m, axis, spin}", field=f"rotors[{i}]")
+        missing = {"position_m", "axis", "spin"} - set(item)
+        if missing:
+            raise DomainError(f"missing {', '.join(sorted(missing))}", field=f"rotors[{i}]")
+        try:
+            built.append(
+                Rotor(
+                    position_m=check.vector3(item["position_m"], f"rotors[{i}].position_m"),
+                    axis=check.vector3(item["axis"], f"rotors[{i}].axis"),
+                    spin=item["spin"],
+                    thrust_factor=item.get("thrust_factor", 1.0),
+                )
+            )
+        except DomainError as error:
+            field_name = error.field or ""
+            if not field_name.startswith("rotors["):
+                field_name = f"rotors[{i}].{field_name}".rstrip(".")
+            raise DomainError(error.reason, field=field_name) from None
+    arm = max(float(np.hypot(*r.position_m[:2])) for r in built)
+    return Layout(topology="custom", rotors=tuple(built), arm_length_m=arm)

@@ -1,0 +1,123 @@
+"""Cartesian design grids for the vectorised core without a per-configuration loop.
+
+The axes (layouts, setups, batteries, battery counts, payloads) are tabulated once each;
+every grid point is gathered from the tables by index, so a million configurations cost a
+few array operations. Uniform packs only (n identical batteries).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from app.physics import batch
+from app.physics.atmosphere import Conditions
+from app.physics.configuration import DEFAULT_TWR
+from app.physics.energy import CAPACITY_RATIO_BAND_AH_PER_KW, DEFAULT_DEPTH_OF_DISCHARGE, Battery
+from app.physics.geometry import Layout
+from app.physics.hover import hover_thrust_shares
+from app.physics.mass import ModuleMasses, energy_module_kg, propulsion_module_kg
+from app.physics.propulsion import EPUSetup
+
+_NAN3 = np.full(3, np.nan)
+
+
+@dataclass(frozen=True)
+class Grid:
+    """The axes of a design grid; point i has index[axis][i] into each axis."""
+
+    layouts: Sequence[Layout]
+    setups: Sequence[EPUSetup]
+    batteries: Sequence[Battery]
+    battery_counts: Sequence[int]
+    payloads_kg: Sequence[float]
+
+    @property
+    def shape(self) -> tuple[int, ...]:
+        return (len(self.layouts), len(self.setups), len(self.batteries),
+                len(self.battery_counts), len(self.payloads_kg))
+
+    @property
+    def size(self) -> int:
+        return int(np.prod(self.shape))
+
+    def index(self, start: int = 0, stop: int | None = None) -> dict[str, np.ndarray]:
+        """Axis indices of flat points [start, stop) (C order: payload varies fastest)."""
+        flat = np.arange(start, self.size if stop is None else stop)
+        names = ("layout", "setup", "battery", "battery_count", "payload")
+        return dict(zip(names, np.unravel_index(flat, self.shape), strict=True))
+
+
+def grid_inputs(
+    grid: Grid,
+    modules: ModuleMasses,
+    twr: float = DEFAULT_TWR,
+    equipment_kg: float = 0.0,
+    conditions: Conditions = Conditions(),
+    depth_of_discharge: float = DEFAULT_DEPTH_OF_DISCHARGE,
+    band: tuple[float, float] = CAPACITY_RATIO_BAND_AH_PER_KW,
+    start: int = 0,
+    stop: int | None = None,
+) -> batch.SizingInputs:
+    """SizingInputs for grid points [start, stop), gathered from per-axis tables."""
+    # Tables over (layout, setup): hover shares depend on both (drag-torque balance).
+    groups = [[_groups(layout, setup) for setup in grid.setups] for layout in grid.layouts]
+    width = max(values.size for row in groups for values, _ in row)
+    share_values = np.zeros((len(grid.layouts), len(grid.setups), width))
+    share_counts = np.zeros_like(share_values)
+    for i, row in enumerate(groups):
+        for j, (values, counts) in enumerate(row):
+            share_values[i, j, : values.size] = values
+            share_counts[i, j, : counts.size] = counts
+    rotor_count = np.array([layout.rotor_count for layout in grid.layouts])
+    density = conditions.air_density_kg_m3
+    thrust_omega = np.array([s.model.thrust_omega.coefficients if s.model else _NAN3 for s in grid.setups])
+    thrust_power = np.array([s.model.thrust_power.coefficients if s.model else _NAN3 for s in grid.setups])
+    max_thrust = np.array([s.model.max_thrust_n if s.model else np.nan for s in grid.setups])
+    min_thrust = np.array([s.model.min_thrust_n if s.model else np.nan for s in grid.setups])
+    sigma = np.array([density / s.model.reference_density_kg_m3 if s.model else 1.0 for s in grid.setups])
+    arm_kg = np.array([s.rotor_arm_kg for s in grid.setups])
+    capacity = np.array([b.capacity_ah for b in grid.batteries])
+    energy = np.array([b.energy_wh for b in grid.batteries])
+    voltage = np.array([b.nominal_voltage_v for b in grid.batteries])
+    current = np.array([b.max_current_a for b in grid.batteries])
+    battery_kg = np.array([b.mass_kg for b in grid.batteries])
+    counts = np.asarray(grid.battery_counts, dtype=float)
+    payloads = np.asarray(grid.payloads_kg, dtype=float)
+
+    ix = grid.index(start, stop)
+    li, si, bi, ci, pi = (ix[k] for k in ("layout", "setup", "battery", "battery_count", "payload"))
+    n = counts[ci]
+    size = li.shape[0]
+    full = lambda value: np.broadcast_to(float(value), (size,))  # noqa: E731
+    return batch.SizingInputs(
+        share_values=share_values[li, si],
+        share_counts=share_counts[li, si],
+        thrust_omega=thrust_omega[si],
+        thrust_power=thrust_power[si],
+        max_thrust_n=max_thrust[si],
+        min_thrust_n=min_thrust[si],
+        density_ratio=sigma[si],
+        propulsion_kg=propulsion_module_kg(modules.propulsion_central_kg, arm_kg[si], rotor_count[li]),
+        energy_kg=energy_module_kg(modules.energy_central_kg, n * battery_kg[bi], modules.battery_case_kg, n),
+        avionics_kg=full(modules.avionics_kg),
+        equipment_kg=full(modules.landing_gear_kg + equipment_kg),
+        payload_kg=payloads[pi],
+        capacity_ah=n * capacity[bi],
+        energy_wh=n * energy[bi],
+        voltage_v=voltage[bi],
+        max_current_a=n * current[bi],
+        twr=full(twr),
+        depth_of_discharge=full(depth_of_discharge),
+        band_low_ah_per_kw=full(band[0]),
+        band_high_ah_per_kw=full(band[1]),
+    )
+
+
+def _groups(layout: Layout, setup: EPUSetup) -> tuple[np.ndarray, np.ndarray]:
+    if setup.model is None:
+        return np.full(1, np.nan), np.array([layout.rotor_count])
+    shares = hover_thrust_shares(layout, setup.model.torque_per_thrust_m)
+    return shares.values, shares.counts

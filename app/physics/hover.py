@@ -1,0 +1,62 @@
+"""How a layout shares its weight among its rotors in hover.
+
+The per-rotor thrust for hover is the allocation of the pure vertical wrench
+[0 0 W 0 0 0] through the thrust-space allocation matrix (eq. 17 with k_f = 1 and
+k_tau = k_tau/k_f): tilted rotors lose the horizontal part of their thrust, coaxial
+rotors their interference share. Shares are thrust per newton of weight; for the
+symmetric layouts of Table 6 all rotors get 1 / (N cos(tilt) kappa).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import lru_cache
+
+import numpy as np
+from scipy.optimize import nnls
+
+from app.physics.allocation import RANK_TOLERANCE, thrust_allocation_matrix
+from app.physics.geometry import Layout
+
+_UNIT_LIFT = np.array([0.0, 0.0, 1.0, 0.0, 0.0, 0.0])
+
+
+@dataclass(frozen=True)
+class HoverShares:
+    """Per-rotor hover thrust per newton of weight, grouped by equal value.
+
+    per_rotor (N,); values (J,) the distinct shares, counts (J,) how many rotors have
+    each, group (N,) each rotor's index into values. All NaN if the layout cannot hover.
+    """
+
+    per_rotor: np.ndarray
+    values: np.ndarray
+    counts: np.ndarray
+    group: np.ndarray
+
+
+@lru_cache(maxsize=4096)
+def hover_thrust_shares(layout: Layout, torque_per_thrust_m: float) -> HoverShares:
+    """Per-rotor thrust (N per N of weight, isolated-rotor equivalent) for hover.
+
+    The minimum-norm allocation when it needs no negative thrust, else the non-negative
+    least-squares one; NaN when no non-negative thrusts give a pure vertical force with
+    zero moment (a custom layout that cannot hover).
+    """
+    matrix = thrust_allocation_matrix(layout, torque_per_thrust_m)
+    shares = np.linalg.pinv(matrix, rcond=RANK_TOLERANCE) @ _UNIT_LIFT
+    if np.any(shares < -1e-12):
+        shares, _ = nnls(matrix, _UNIT_LIFT)
+    if np.linalg.norm(matrix @ shares - _UNIT_LIFT) > 1e-8:
+        nan = np.full(1, np.nan)
+        return _frozen(HoverShares(np.full(layout.rotor_count, np.nan), nan, np.array([layout.rotor_count]),
+                                   np.zeros(layout.rotor_count, dtype=int)))
+    shares = np.maximum(shares, 0.0)
+    values, group, counts = np.unique(np.round(shares, 12), return_inverse=True, return_counts=True)
+    return _frozen(HoverShares(shares, values, counts, group))
+
+
+def _frozen(shares: HoverShares) -> HoverShares:
+    for array in (shares.per_rotor, shares.values, shares.counts, shares.group):
+        array.setflags(write=False)
+    return shares

@@ -1,0 +1,71 @@
+"""Small checks that raise :class:`DomainError` naming the field and the reason."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterable
+
+from app.physics.errors import DomainError
+
+
+def finite(value: float, field: str) -> float:
+    """Return ``value`` as float if it is a finite real number."""
+    if isinstance(value, bool):
+        raise DomainError(f"expected a number, got {value!r}", field=field)
+    try:
+        number = float(value)
+    except (TypeError, ValueError):
+        raise DomainError(f"expected a number, got {value!r}", field=field) from None
+    if not math.isfinite(number):
+        raise DomainError(f"must be a finite number, got {value!r}", field=field)
+    return number
+
+
+def positive(value: float, field: str) -> float:
+    """A finite number > 0."""
+    number = finite(value, field)
+    if number <= 0.0:
+        raise DomainError(f"must be greater than zero, got {number:g}", field=field)
+    return number
+
+
+def non_negative(value: float, field: str) -> float:
+    """A finite number >= 0 (masses, counts of kilograms)."""
+    number = finite(value, field)
+    if number < 0.0:
+        raise DomainError(f"must not be negative, got {number:g}", field=field)
+    return number
+
+
+def in_range(value: float, field: str, low: float, high: float, unit: str = "") -> float:
+    """A finite number within [low, high]."""
+    number = finite(value, field)
+    if not low <= number <= high:
+        suffix = f" {unit}" if unit else ""
+        raise DomainError(
+            f"must be between {low:g} and {high:g}{suffix}, got {number:g}{suffix}", field=field
+        )
+    return number
+
+
+def whole(value: int, field: str, minimum: int = 1) -> int:
+    """An integer >= minimum (floats that are whole numbers are accepted)."""
+    if isinstance(value, bool):
+        raise DomainError(f"expected a whole number, got {value!r}", field=field)
+    number = finite(value, field)
+    if number != int(number):
+        raise DomainError(f"expected a whole number, got {value!r}", field=field)
+    if number < minimum:
+        raise DomainError(f"must be at least {minimum}, got {int(number)}", field=field)
+    return int(number)
+
+
+def vector3(values: Iterable[float], field: str) -> tuple[float, float, float]:
+    """Three finite numbers."""
+    try:
+        items = [finite(v, f"{field}[{i}]") for i, v in enumerate(values)]
+    except TypeError:
+        raise DomainError("expected a list of three numbers", field=field) from None
+    if len(items) != 3:
+        raise DomainError(f"expected three numbers, got {len(items)}", field=field)
+    return items[0], items[1], items[2]

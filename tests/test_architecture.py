@@ -1,0 +1,37 @@
+"""The dependency direction of DESIGN.md: physics imports nothing of the app or the web."""
+
+import ast
+from pathlib import Path
+
+import pytest
+
+APP = Path(__file__).resolve().parents[1] / "app"
+WEB_AND_STORAGE = ("fastapi", "starlette", "sqlalchemy", "alembic", "viser", "uvicorn", "trimesh",
+                   "pydantic", "psycopg")
+LAYERS = ("app.api", "app.storage", "app.scene", "app.exports", "app.catalogue", "app.cli",
+          "app.main", "app.config")
+
+
+def imports(path: Path) -> set[str]:
+    names = set()
+    for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+        if isinstance(node, ast.Import):
+            names.update(alias.name for alias in node.names)
+        elif isinstance(node, ast.ImportFrom) and node.module:
+            names.add(node.module)
+    return names
+
+
+@pytest.mark.parametrize("path", sorted((APP / "physics").glob("*.py")), ids=lambda p: p.name)
+def test_physics_is_pure(path):
+    for name in imports(path):
+        assert not name.startswith(WEB_AND_STORAGE), f"{path.name} imports {name}"
+        assert not name.startswith(LAYERS), f"{path.name} imports {name}"
+        if name.startswith("app."):
+            assert name.startswith("app.physics"), f"{path.name} imports {name}"
+
+
+@pytest.mark.parametrize("path", sorted((APP / "catalogue").glob("*.py")), ids=lambda p: p.name)
+def test_catalogue_never_imports_the_api(path):
+    for name in imports(path):
+        assert not name.startswith(("app.api", "app.cli", "fastapi")), f"{path.name} imports {name}"

@@ -1,0 +1,81 @@
+"""The installed ``heavylift`` command, run as a real process."""
+
+import json
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+
+def heavylift(*args: str) -> subprocess.CompletedProcess:
+    script = Path(sys.executable).with_name("heavylift")
+    command = [str(script)] if script.exists() else [shutil.which("heavylift") or "heavylift"]
+    return subprocess.run([*command, *args], capture_output=True, text=True, timeout=120)
+
+
+def test_evaluate_contract_example():
+    run = heavylift("evaluate", "--topology", "X6", "--setup", "Setup 4", "--battery", "Maxamps 22Ah",
+                    "--battery-count", "2", "--payload-kg", "15", "--json")
+    assert run.returncode == 0, run.stderr
+    d = json.loads(run.stdout)
+    assert d["mass"]["payload_kg"] == 15
+    assert d["mass"]["total_kg"] == pytest.approx(12.377 + 11.5 + 0.35 + 1.3 + 15, abs=1e-6)
+    assert d["mass"]["max_takeoff_kg"] == pytest.approx(46.57, abs=0.01)
+    assert d["energy"]["capacity_ah"] == 44
+    assert 7 <= d["energy"]["capacity_ratio_ah_per_kw"] <= 10
+    assert d["allocation"]["rank"] == 4 and d["allocation"]["fully_actuated"] is False
+    assert len(d["allocation"]["matrix"]) == 6 and len(d["allocation"]["matrix"][0]) == 6
+    assert d["feasible"] is True
+
+
+def test_evaluate_human_readable_and_from_file(tmp_path):
+    path = tmp_path / "config.json"
+    path.write_text(json.dumps({"topology": "PTX8", "tilt_deg": 30, "setup": "Setup 6",
+                                "battery": "Maxamps 34Ah", "battery_count": 3, "payload_kg": 20}))
+    run = heavylift("evaluate", str(path), "--payload-kg", "25")
+    assert run.returncode == 0, run.stderr
+    assert "PTX8 · Setup 6 · Maxamps 34Ah × 3 · payload 25.0 kg · tilt 30°" in run.stdout
+    assert "rank 6, fully actuated" in run.stdout
+
+
+def test_reproduce_table7_json():
+    run = heavylift("reproduce", "table7", "--json")
+    assert run.returncode == 0, run.stderr
+    rows = json.loads(run.stdout)
+    assert len(rows) == 9
+    assert set(rows[0]) >= {"setup", "n_rotors", "paper", "computed"}
+    assert set(rows[0]["paper"]) == {"m_kg", "m_pl_kg", "p_hover_kw", "cap_ah"}
+    assert set(rows[0]["computed"]) >= {"m_kg", "m_pl_kg", "p_hover_kw", "cap_ah",
+                                        "capacity_ratio_ah_per_kw"}
+
+
+def test_reproduce_prototype_json():
+    run = heavylift("reproduce", "prototype", "--json")
+    d = json.loads(run.stdout)
+    assert d["one_battery"]["payload_capacity_kg"] == pytest.approx(15, abs=0.5)
+    assert d["two_batteries"]["payload_capacity_kg"] == pytest.approx(10, abs=0.5)
+
+
+def test_catalogue_lists_sources():
+    run = heavylift("catalogue", "--json")
+    d = json.loads(run.stdout)
+    assert len(d["setups"]) == 8 and len(d["batteries"]) == 10
+    assert d["setups"][3]["sources"]["thrust_omega"] == "Table 2"
+    assert heavylift("catalogue").stdout.count("Setup ") >= 8
+
+
+@pytest.mark.parametrize("args, message", [
+    (["evaluate", "--battery", "Nope"], "battery: unknown battery 'Nope'"),
+    (["evaluate", "--payload-kg", "-5"], "payload_kg: must not be negative"),
+    (["evaluate", "--topology", "PTX6", "--tilt-deg", "90"], "tilt_deg: must be between 0 and 45"),
+    (["evaluate", "--setup", "Setup 8"], "setup: Setup 8 is uncharacterised"),
+    (["evaluate", "/no/such/file.json"], "file: /no/such/file.json does not exist"),
+])
+def test_bad_input_exits_nonzero_with_one_line(args, message):
+    run = heavylift(*args)
+    assert run.returncode == 2
+    assert run.stdout == ""
+    lines = run.stderr.strip().splitlines()
+    assert len(lines) == 1 and message in lines[0]

@@ -44,7 +44,17 @@ def hover_thrust_shares(layout: Layout, torque_per_thrust_m: float) -> HoverShar
     zero moment (a custom layout that cannot hover).
     """
     matrix = thrust_allocation_matrix(layout, torque_per_thrust_m)
-    shares = np.linalg.pinv(matrix, rcond=RANK_TOLERANCE) @ _UNIT_LIFT
+    vertical = matrix[2]
+    uniform = np.full(layout.rotor_count, 1.0 / vertical.sum()) if vertical.sum() > 0 else None
+    if uniform is not None and np.allclose(vertical, vertical[0], rtol=1e-12, atol=0.0) and np.allclose(
+        matrix @ uniform, _UNIT_LIFT, rtol=0.0, atol=1e-12
+    ):
+        # Equal vertical components put the uniform vector in the row space (the f_z row):
+        # when it balances the wrench it is exactly the minimum-norm solution, free of the
+        # round-off that an ill-conditioned pseudo-inverse (tilt near 0) would add.
+        shares = uniform
+    else:
+        shares = np.linalg.pinv(matrix, rcond=RANK_TOLERANCE) @ _UNIT_LIFT
     if np.any(shares < -1e-12):
         shares, _ = nnls(matrix, _UNIT_LIFT)
     if np.linalg.norm(matrix @ shares - _UNIT_LIFT) > 1e-8:

@@ -39,7 +39,7 @@ class SizingInputs:
 
     Rotors with equal hover share are grouped (one group for a symmetric layout):
     share_values (M, J) hover thrust per rotor per newton of weight, share_counts (M, J)
-    how many rotors carry it (0 pads unused groups).
+    how many rotors carry it (unused groups: value 0, count 0; NaN values: cannot hover).
     thrust_omega, thrust_power (M, 3): Table 2 and Table 4 coefficients (NaN if none).
     max_thrust_n, min_thrust_n: characterised range per rotor at the reference density.
     density_ratio: rho / rho_ref of the EPU measurements.
@@ -129,8 +129,7 @@ def size(inputs: SizingInputs) -> SizingResult:
 
 def _size(q: SizingInputs) -> SizingResult:
     counts = q.share_counts
-    present = counts > 0
-    shares = np.where(present, q.share_values, 0.0)
+    shares = q.share_values  # unused groups hold 0 with count 0
     sigma = q.density_ratio
     sigma_col = sigma[:, None]
     empty = q.propulsion_kg + q.energy_kg + q.avionics_kg + q.equipment_kg
@@ -144,7 +143,7 @@ def _size(q: SizingInputs) -> SizingResult:
 
     group_thrust = shares * weight_n[:, None]
     reference = group_thrust / sigma_col
-    active = present & (group_thrust > 0)
+    active = group_thrust > 0
     too_high = active & (reference > q.max_thrust_n[:, None] + _TOL)
     too_low = active & (reference < q.min_thrust_n[:, None] - _TOL)
     outside = too_high | too_low

@@ -17,6 +17,7 @@ import numpy as np
 from app.physics import batch
 from app.physics.allocation import WRENCH_ROWS, allocation_matrix, rank
 from app.physics.configuration import Configuration
+from app.physics.geometry import Layout
 from app.physics.hover import HoverShares, hover_thrust_shares
 from app.physics.mass import energy_module_kg, propulsion_module_kg
 
@@ -93,9 +94,9 @@ class Allocation:
 
 @dataclass(frozen=True)
 class RotorInfo:
-    position_m: list[float]
-    axis: list[float]
-    spin: str
+    position_m: tuple[float, float, float]  # body frame, m
+    axis: tuple[float, float, float]  # unit thrust direction, body frame
+    spin: str  # "cw" or "ccw" seen from the thrust side
 
 
 @dataclass(frozen=True)
@@ -106,7 +107,7 @@ class Evaluation:
     hover: Hover
     energy: Energy
     allocation: Allocation
-    rotors: list[RotorInfo]
+    rotors: tuple[RotorInfo, ...]
     feasible: bool
     reasons: list[str]
     warnings: list[str]
@@ -284,15 +285,17 @@ def evaluate(configuration: Configuration) -> Evaluation:
             k_f=k_f.tolist(),
             k_tau=k_tau.tolist(),
         ),
-        rotors=[
-            RotorInfo(position_m=list(rotor.position_m), axis=list(rotor.axis), spin=rotor.spin)
-            for rotor in c.layout.rotors
-        ],
+        rotors=_rotor_infos(c.layout),
         feasible=bool(result.feasible[0]),
         reasons=batch.reasons(r, q),
         warnings=warnings,
         sources=_sources(c),
     )
+
+
+@lru_cache(maxsize=1024)
+def _rotor_infos(layout: Layout) -> tuple[RotorInfo, ...]:
+    return tuple(RotorInfo(r.position_m, r.axis, r.spin) for r in layout.rotors)
 
 
 def _summary(c: Configuration) -> dict:

@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from functools import cached_property
 from collections.abc import Mapping
 
 import numpy as np
@@ -167,7 +168,7 @@ class EPUModel:
                 field="thrust_power",
             )
 
-    @property
+    @cached_property
     def omega_max_rad_s(self) -> float:
         """Speed at maximum thrust, rad/s."""
         return float(raw_omega_for_thrust(np.array(self.thrust_omega.coefficients), self.max_thrust_n))

@@ -1,4 +1,4 @@
-"""The ``heavylift`` command line: evaluate, catalogue, reproduce.
+"""The ``heavylift`` command line: serve, db, evaluate, catalogue, reproduce.
 
 Human-readable tables by default, ``--json`` for machines. Bad input exits with status 2
 and one line on stderr naming the field and the reason.
@@ -62,6 +62,17 @@ def _parser() -> argparse.ArgumentParser:
     rep = commands.add_parser("reproduce", help="reproduce the paper's design results")
     rep.add_argument("what", choices=("table7", "prototype"))
     rep.add_argument("--json", action="store_true")
+
+    serve = commands.add_parser("serve", help="run the API server (uvicorn)")
+    serve.add_argument("--host", default="127.0.0.1", help="listen address (default loopback)")
+    serve.add_argument("--port", type=int, default=8000)
+    serve.add_argument("--database-url", help="SQLAlchemy URL (default: SQLite in the user data dir)")
+    serve.add_argument("--log-level", default="info")
+
+    db = commands.add_parser("db", help="database migrations")
+    db.add_argument("action", choices=("upgrade", "downgrade", "current"))
+    db.add_argument("revision", nargs="?", help="target revision (upgrade: head, downgrade: -1)")
+    db.add_argument("--database-url")
     return parser
 
 
@@ -122,9 +133,54 @@ def _emit(payload, as_json: bool, render) -> None:
         print(render(payload))
 
 
+def _serve(args: argparse.Namespace) -> None:
+    import uvicorn
+
+    from app.config import Settings
+    from app.main import create_app
+
+    settings = Settings.from_env(database_url=args.database_url)
+    if not _is_loopback(args.host) and not settings.api_token:
+        raise CliError(
+            f"host: refusing to listen on {args.host} without HEAVYLIFT_API_TOKEN set "
+            "(writes would be open to the network)"
+        )
+    uvicorn.run(create_app(settings), host=args.host, port=args.port, log_level=args.log_level)
+
+
+def _is_loopback(host: str) -> bool:
+    import ipaddress
+
+    if host == "localhost":
+        return True
+    try:
+        return ipaddress.ip_address(host.strip("[]")).is_loopback
+    except ValueError:
+        return False
+
+
+def _db(args: argparse.Namespace) -> None:
+    from app.config import Settings
+    from app.storage import migrate
+    from app.storage.database import make_engine
+
+    engine = make_engine(Settings.from_env(database_url=args.database_url).database_url)
+    if args.action == "upgrade":
+        migrate.upgrade(engine, args.revision or "head")
+    elif args.action == "downgrade":
+        migrate.downgrade(engine, args.revision or "-1")
+    print(f"revision: {migrate.current(engine) or 'base (empty)'}")
+
+
 def main(argv: list[str] | None = None) -> int:
     args = _parser().parse_args(argv)
     try:
+        if args.command == "serve":
+            _serve(args)
+            return 0
+        if args.command == "db":
+            _db(args)
+            return 0
         catalogue = load_catalogue()
         if args.command == "evaluate":
             result = evaluate(build_configuration(_spec(args, catalogue), catalogue)).to_dict()

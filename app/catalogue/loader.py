@@ -109,6 +109,11 @@ def _modules(record: dict) -> ModuleMasses:
     return ModuleMasses(**values, sources=s.sources)
 
 
+def _part(record: dict) -> Part:
+    s = _Sourced(record, record["name"])
+    return Part(name=record["name"], mass_kg=float(s.get("mass_kg")), source=s.sources["mass_kg"])
+
+
 def _preset(record: dict) -> tuple[str, dict, dict[str, str]]:
     s = _Sourced(record, record["name"])
     values = {key: s.get(key) for key in record if key != "name"}
@@ -125,19 +130,32 @@ def _find(items: dict[str, object], name: str, kind: str):
 
 
 @dataclass(frozen=True)
+class Part:
+    """A named component with its mass, kg, and source (e.g. the Power-Cube 4)."""
+
+    name: str
+    mass_kg: float
+    source: str
+
+
+@dataclass(frozen=True)
 class Catalogue:
-    """The seed catalogue: look-ups by name are case- and space-insensitive."""
+    """The seed catalogue: look-ups by name are case- and space-insensitive.
+
+    presets: named configurations as (values, sources by field).
+    """
 
     setups: dict[str, EPUSetup]
     batteries: dict[str, Battery]
     modules: ModuleMasses
+    parts: tuple[Part, ...]
     presets: dict[str, tuple[dict, dict[str, str]]]
     data_dir: Path
 
-    def setup(self, name: str) -> EPUSetup:
+    def setup(self, name: str | int) -> EPUSetup:
         return _find(self.setups, name, "setup")
 
-    def battery(self, name: str) -> Battery:
+    def battery(self, name: str | int) -> Battery:
         return _find(self.batteries, name, "battery")
 
     def preset(self, name: str) -> dict:
@@ -162,12 +180,15 @@ def load_catalogue(data_dir: Path | str | None = None) -> Catalogue:
 def _load(data_dir: Path) -> Catalogue:
     setups = [_setup(r) for r in _read(data_dir / "epu_setups.json")["setups"]]
     batteries = [_battery(r) for r in _read(data_dir / "batteries.json")["batteries"]]
-    modules = _modules(_read(data_dir / "modules.json")["platform"])
+    module_file = _read(data_dir / "modules.json")
+    modules = _modules(module_file["platform"])
+    parts = tuple(_part(r) for r in module_file.get("energy_module_parts", []))
     presets = [_preset(r) for r in _read(data_dir / "configurations.json")["configurations"]]
     return Catalogue(
         setups={s.name: s for s in setups},
         batteries={b.name: b for b in batteries},
         modules=modules,
+        parts=parts,
         presets={name: (values, sources) for name, values, sources in presets},
         data_dir=data_dir,
     )

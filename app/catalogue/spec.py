@@ -8,14 +8,15 @@ bad values raise DomainError naming the field.
 from __future__ import annotations
 
 from dataclasses import dataclass, fields, replace
-from typing import Any
+from typing import Any, Protocol
 
-from app.catalogue.loader import Catalogue
 from app.physics import validation as check
 from app.physics.atmosphere import Conditions
 from app.physics.configuration import DEFAULT_TWR, Configuration
-from app.physics.energy import DEFAULT_DEPTH_OF_DISCHARGE, BatteryPack
+from app.physics.energy import DEFAULT_DEPTH_OF_DISCHARGE, Battery, BatteryPack
 from app.physics.errors import DomainError
+from app.physics.mass import ModuleMasses
+from app.physics.propulsion import EPUSetup
 from app.physics.geometry import (
     DEFAULT_ARM_LENGTH_M,
     DEFAULT_COAXIAL_SPACING_M,
@@ -33,13 +34,14 @@ DEFAULT_PT_TILT_DEG = 20.0
 class ConfigurationSpec:
     """User-facing configuration fields. ``topology`` 'custom' takes ``rotors``.
 
-    ``batteries`` (a list of names) describes a mixed energy module and replaces
-    ``battery`` x ``battery_count``. ``tilt_deg`` None means 20 deg on PT layouts, else 0.
+    ``setup`` and ``battery`` are catalogue names (or database ids). ``batteries`` (a list
+    of names) describes a mixed energy module and replaces ``battery`` x ``battery_count``.
+    ``tilt_deg`` None means 20 deg on PT layouts, else 0.
     """
 
     topology: str = "X4"
-    setup: str = "Setup 4"
-    battery: str = "Maxamps 22Ah"
+    setup: str | int = "Setup 4"
+    battery: str | int = "Maxamps 22Ah"
     battery_count: int = 1
     payload_kg: float = 0.0
     tilt_deg: float | None = None
@@ -80,7 +82,17 @@ class ConfigurationSpec:
         return replace(cls(), **cleaned)
 
 
-def build_configuration(spec: ConfigurationSpec, catalogue: Catalogue) -> Configuration:
+class Resolver(Protocol):
+    """Anything that resolves setup and battery names: the seed Catalogue or the database."""
+
+    modules: ModuleMasses
+
+    def setup(self, name: str | int) -> EPUSetup: ...
+
+    def battery(self, name: str | int) -> Battery: ...
+
+
+def build_configuration(spec: ConfigurationSpec, catalogue: Resolver) -> Configuration:
     """Resolve names and build the physics Configuration (raises DomainError)."""
     setup = catalogue.setup(spec.setup)
     if spec.batteries:

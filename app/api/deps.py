@@ -1,0 +1,30 @@
+"""Dependencies: one database transaction per request, the stored catalogue resolver."""
+
+from __future__ import annotations
+
+from collections.abc import Iterator
+from typing import Annotated
+
+from fastapi import Depends, Request
+from sqlalchemy.orm import Session
+
+from app.api.guards import require_writer
+from app.storage.catalogue_db import DatabaseCatalogue
+
+
+def get_session(request: Request) -> Iterator[Session]:
+    """A session inside one transaction: committed if the request succeeds, rolled back
+    on any error, so nothing is half-written."""
+    with request.app.state.sessions.begin() as session:
+        yield session
+
+
+SessionDep = Annotated[Session, Depends(get_session)]
+
+
+def get_catalogue(session: SessionDep) -> DatabaseCatalogue:
+    return DatabaseCatalogue(session)
+
+
+CatalogueDep = Annotated[DatabaseCatalogue, Depends(get_catalogue)]
+Writer = Depends(require_writer)

@@ -1,0 +1,26 @@
+"""Query parameters shared by every listing."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Annotated
+
+from fastapi import Depends, Query
+
+
+@dataclass(frozen=True)
+class Paging:
+    page: int
+    per_page: int
+    sort: str | None
+
+
+def _paging(
+    page: Annotated[int, Query(ge=1, le=1_000_000, description="1-based page number")] = 1,
+    per_page: Annotated[int, Query(ge=1, le=500, description="rows per page")] = 50,
+    sort: Annotated[str | None, Query(max_length=60, description="column, '-' prefix for descending")] = None,
+) -> Paging:
+    return Paging(page, per_page, sort)
+
+
+PagingDep = Annotated[Paging, Depends(_paging)]

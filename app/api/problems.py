@@ -1,0 +1,84 @@
+"""RFC 9457 problem details for every error, from one set of handlers.
+
+422 for bad input (DomainError and request validation, naming the field and the reason),
+404 for a missing row, 409 for conflicts, 401/413 from the guards, 500 otherwise.
+"""
+
+from __future__ import annotations
+
+import logging
+from http import HTTPStatus
+
+from fastapi import FastAPI, Request
+from fastapi.exceptions import RequestValidationError
+from fastapi.responses import JSONResponse
+from starlette.exceptions import HTTPException as StarletteHTTPException
+
+from app.physics.errors import DomainError
+from app.storage.errors import ConflictError, NotFoundError
+
+PROBLEM_JSON = "application/problem+json"
+log = logging.getLogger(__name__)
+
+
+def problem(status: int, detail: str, request: Request | None = None,
+            errors: list[dict] | None = None, headers: dict | None = None) -> JSONResponse:
+    body = {
+        "type": "about:blank",
+        "title": HTTPStatus(status).phrase,
+        "status": status,
+        "detail": detail,
+    }
+    if request is not None:
+        body["instance"] = request.url.path
+    if errors:
+        body["errors"] = errors
+    return JSONResponse(body, status_code=status, media_type=PROBLEM_JSON, headers=headers)
+
+
+def _field_from_loc(loc: tuple) -> str:
+    parts = [str(p) for p in loc if p not in ("body", "query", "path")]
+    out = ""
+    for part in parts:
+        out += f"[{part}]" if part.isdigit() else (f".{part}" if out else part)
+    return out or "body"
+
+
+async def _domain(request: Request, error: DomainError) -> JSONResponse:
+    field = error.field or "body"
+    return problem(422, str(error), request, [{"field": field, "reason": error.reason}])
+
+
+async def _validation(request: Request, error: RequestValidationError) -> JSONResponse:
+    errors = [{"field": _field_from_loc(tuple(e.get("loc", ()))), "reason": e.get("msg", "invalid")}
+              for e in error.errors()]
+    detail = "; ".join(f"{e['field']}: {e['reason']}" for e in errors)
+    return problem(422, detail, request, errors)
+
+
+async def _not_found(request: Request, error: NotFoundError) -> JSONResponse:
+    return problem(404, str(error), request)
+
+
+async def _conflict(request: Request, error: ConflictError) -> JSONResponse:
+    errors = [{"field": error.field, "reason": str(error)}] if error.field else None
+    return problem(409, str(error), request, errors)
+
+
+async def _http(request: Request, error: StarletteHTTPException) -> JSONResponse:
+    detail = error.detail if isinstance(error.detail, str) else HTTPStatus(error.status_code).phrase
+    return problem(error.status_code, detail, request, headers=getattr(error, "headers", None))
+
+
+async def _unexpected(request: Request, error: Exception) -> JSONResponse:
+    log.exception("unhandled error on %s %s", request.method, request.url.path)
+    return problem(500, "internal error; the request was not applied", request)
+
+
+def install(app: FastAPI) -> None:
+    app.add_exception_handler(DomainError, _domain)
+    app.add_exception_handler(RequestValidationError, _validation)
+    app.add_exception_handler(NotFoundError, _not_found)
+    app.add_exception_handler(ConflictError, _conflict)
+    app.add_exception_handler(StarletteHTTPException, _http)
+    app.add_exception_handler(Exception, _unexpected)

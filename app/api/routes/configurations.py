@@ -1,0 +1,119 @@
+"""/api/v1/configurations: stored configurations and their (always fresh) evaluation."""
+
+from __future__ import annotations
+
+from typing import Annotated
+
+from fastapi import APIRouter, Query, Response
+
+from app.api.deps import CatalogueDep, SessionDep, Writer
+from app.api.paging import PagingDep
+from app.api.responses import DataJSONResponse
+from app.api.schemas.common import PROBLEMS, PageOut
+from app.api.schemas.configurations import ConfigurationCreate, ConfigurationRead, ConfigurationUpdate
+from app.catalogue.spec import ConfigurationSpec, build_configuration
+from app.physics.evaluate import Evaluation, evaluate
+from app.storage import repository as repo
+from app.storage.catalogue_db import SPEC_COLUMNS, DatabaseCatalogue, spec_from_row
+from app.storage.models import ConfigurationRow
+from app.storage.seed import configuration_values
+
+router = APIRouter(prefix="/configurations", tags=["configurations"], responses=PROBLEMS)
+
+FILTERS = {
+    "q": repo.Filter("name", "contains"),
+    "topology": repo.Filter("topology"),
+    "setup_id": repo.Filter("setup_id"),
+    "battery_id": repo.Filter("battery_id"),
+    "origin": repo.Filter("origin"),
+    "payload_kg_min": repo.Filter("payload_kg", "min"),
+    "payload_kg_max": repo.Filter("payload_kg", "max"),
+}
+SORTABLE = ("name", "topology", "payload_kg", "battery_count", "tilt_deg", "twr", "created_at",
+            "updated_at")
+
+
+def read(row: ConfigurationRow) -> ConfigurationRead:
+    return ConfigurationRead(
+        id=row.id, version=row.version, notes=row.notes, origin=row.origin,
+        setup=row.setup.name, setup_id=row.setup_id, battery=row.battery.name,
+        battery_id=row.battery_id, created_at=row.created_at, updated_at=row.updated_at,
+        **{c: getattr(row, c) for c in SPEC_COLUMNS},
+    )
+
+
+def validated(values: dict, catalogue: DatabaseCatalogue) -> dict:
+    """Row values for spec-shaped values, after the physics accepted the configuration."""
+    spec = ConfigurationSpec.from_mapping(
+        {k: v for k, v in values.items() if k not in ("notes",)})
+    build_configuration(spec, catalogue)
+    row = configuration_values(spec)
+    row.update(setup_id=catalogue.setup_row(spec.setup).id,
+               battery_id=catalogue.battery_row(spec.battery).id)
+    return row
+
+
+@router.get("", response_model=PageOut[ConfigurationRead], summary="List configurations")
+def list_configurations(
+    session: SessionDep,
+    paging: PagingDep,
+    q: Annotated[str | None, Query(max_length=200, description="name contains")] = None,
+    topology: Annotated[str | None, Query(max_length=20)] = None,
+    setup_id: int | None = None,
+    battery_id: int | None = None,
+    origin: Annotated[str | None, Query(pattern="^(seed|user)$")] = None,
+    payload_kg_min: float | None = None,
+    payload_kg_max: float | None = None,
+):
+    values = {"q": q, "topology": topology, "setup_id": setup_id, "battery_id": battery_id,
+              "origin": origin, "payload_kg_min": payload_kg_min, "payload_kg_max": payload_kg_max}
+    page = repo.list_rows(session, ConfigurationRow, filters=FILTERS, sortable=SORTABLE,
+                          values=values, sort=paging.sort, page=paging.page,
+                          per_page=paging.per_page)
+    return PageOut(items=[read(r) for r in page.rows], total=page.total, page=page.page,
+                   per_page=page.per_page)
+
+
+@router.post("", status_code=201, response_model=ConfigurationRead, dependencies=[Writer],
+             summary="Store a configuration")
+def create_configuration(body: ConfigurationCreate, session: SessionDep, catalogue: CatalogueDep):
+    values = validated(body.spec_values(), catalogue)
+    row = repo.create_row(session, ConfigurationRow, {**values, "notes": body.notes, "origin": "user"})
+    session.refresh(row)
+    return read(row)
+
+
+@router.get("/{configuration_id}", response_model=ConfigurationRead, summary="One configuration")
+def get_configuration(configuration_id: int, session: SessionDep):
+    return read(repo.get_row(session, ConfigurationRow, configuration_id, "configuration"))
+
+
+@router.patch("/{configuration_id}", response_model=ConfigurationRead, dependencies=[Writer],
+              summary="Change a configuration (optimistic: send the version you read)")
+def update_configuration(configuration_id: int, body: ConfigurationUpdate, session: SessionDep,
+                         catalogue: CatalogueDep):
+    row = repo.get_row(session, ConfigurationRow, configuration_id, "configuration")
+    current = {c: getattr(row, c) for c in SPEC_COLUMNS} | {"setup": row.setup_id,
+                                                            "battery": row.battery_id}
+    changes = body.model_dump(exclude_unset=True, exclude={"version", "notes"})
+    values = validated(current | changes, catalogue)
+    if body.notes is not None:
+        values["notes"] = body.notes
+    repo.update_row(session, row, values, body.version)
+    session.refresh(row)
+    return read(row)
+
+
+@router.delete("/{configuration_id}", status_code=204, dependencies=[Writer],
+               summary="Remove a configuration")
+def delete_configuration(configuration_id: int, session: SessionDep):
+    repo.delete_row(session, repo.get_row(session, ConfigurationRow, configuration_id, "configuration"))
+    return Response(status_code=204)
+
+
+@router.get("/{configuration_id}/evaluation", response_class=DataJSONResponse,
+            responses={200: {"model": Evaluation, "description": "the Evaluation, derived now"}},
+            summary="Evaluate a stored configuration (computed on every request, never stale)")
+def configuration_evaluation(configuration_id: int, session: SessionDep, catalogue: CatalogueDep):
+    row = repo.get_row(session, ConfigurationRow, configuration_id, "configuration")
+    return DataJSONResponse(evaluate(build_configuration(spec_from_row(row), catalogue)))

@@ -1,0 +1,74 @@
+"""POST /api/v1/evaluate and POST /api/v1/sizing: computations, nothing stored."""
+
+from __future__ import annotations
+
+from fastapi import APIRouter
+
+from app.api.deps import CatalogueDep
+from app.api.responses import DataJSONResponse
+from app.api.schemas.common import PROBLEMS
+from app.api.schemas.configurations import EvaluateRequest
+from app.api.schemas.sizing import SizedConfiguration, SizingRequest, SizingResponse
+from app.catalogue.spec import ConfigurationSpec, build_configuration
+from app.physics.errors import DomainError
+from app.physics.evaluate import Evaluation, evaluate
+from app.physics.geometry import TOPOLOGIES, build_layout, topology_spec
+from app.physics.requirements import Requirements, search
+
+router = APIRouter(tags=["evaluation"], responses=PROBLEMS)
+MAX_SIZING_BATTERIES = 8
+
+
+@router.post("/evaluate", response_class=DataJSONResponse,
+             responses={200: {"model": Evaluation, "description": "the Evaluation"}},
+             summary="Evaluate an inline configuration")
+def evaluate_inline(body: EvaluateRequest, catalogue: CatalogueDep):
+    spec = ConfigurationSpec.from_mapping(body.model_dump(exclude_none=True))
+    return DataJSONResponse(evaluate(build_configuration(spec, catalogue)))
+
+
+@router.post("/sizing", response_model=SizingResponse,
+             summary="Rank catalogue configurations that meet payload, endurance and TWR")
+def sizing(body: SizingRequest, catalogue: CatalogueDep):
+    if not 1 <= body.max_battery_count <= MAX_SIZING_BATTERIES:
+        raise DomainError(f"must be between 1 and {MAX_SIZING_BATTERIES}", field="max_battery_count")
+    if not (0 <= body.limit <= 100 and 0 <= body.misses <= 100):
+        raise DomainError("limit and misses must be between 0 and 100", field="limit")
+    requirements = Requirements(body.payload_kg, body.endurance_min, body.twr, body.rank_by)
+    names = body.topologies or list(TOPOLOGIES)
+    specs = [topology_spec(name) for name in names]
+    if body.rotor_counts:
+        specs = [s for s in specs if s.rotor_count in body.rotor_counts]
+    if not specs:
+        raise DomainError("no topology has those rotor counts", field="rotor_counts")
+    layouts = [build_layout(s.name, tilt_deg=body.tilt_deg if s.tilted else 0.0) for s in specs]
+    setups = ([catalogue.setup(k) for k in body.setups] if body.setups else catalogue.all_setups())
+    batteries = ([catalogue.battery(k) for k in body.batteries] if body.batteries
+                 else catalogue.all_batteries())
+    outcome = search(requirements, layouts, setups, batteries,
+                     list(range(1, body.max_battery_count + 1)), catalogue.modules,
+                     limit=body.limit, misses=body.misses)
+
+    def out(candidate, feasible: bool) -> SizedConfiguration:
+        m = candidate.metrics
+        return SizedConfiguration(
+            topology=candidate.layout.topology, tilt_deg=candidate.layout.tilt_deg,
+            setup=candidate.setup.name, battery=candidate.battery.name,
+            battery_count=candidate.battery_count, total_kg=m["total_kg"],
+            max_takeoff_kg=m["max_takeoff_kg"], payload_capacity_kg=m["payload_capacity_kg"],
+            hover_power_w=_finite(m["hover_power_w"]), endurance_min=_finite(m["endurance_min"]),
+            capacity_ratio_ah_per_kw=_finite(m["capacity_ratio_ah_per_kw"]),
+            feasible=feasible, explanation=candidate.explanation,
+        )
+
+    return SizingResponse(
+        searched=outcome.searched, feasible_count=outcome.feasible_count,
+        feasible=[out(c, True) for c in outcome.feasible],
+        nearest_misses=[out(c, False) for c in outcome.misses],
+        skipped=outcome.skipped,
+    )
+
+
+def _finite(value: float) -> float | None:
+    return value if value == value and abs(value) != float("inf") else None
+

@@ -1,0 +1,1 @@
+"""Pydantic schemas of the REST API (separate from the tables and the domain)."""

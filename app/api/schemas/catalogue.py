@@ -1,0 +1,127 @@
+"""EPU setups and batteries: Create / Update / Read."""
+
+from __future__ import annotations
+
+from datetime import datetime
+
+from pydantic import BaseModel, Field
+
+from app.api.schemas.common import Strict
+
+Coefficients = list[float]
+
+
+class EPUSetupFields(Strict):
+    motor: str = Field("", max_length=120, examples=["P80 100 Kv"])
+    esc: str = Field("", max_length=120, examples=["Alpha 80 A"])
+    propeller: str = Field("", max_length=120, examples=["G32 × 11.0"])
+    propeller_diameter_m: float = Field(description="m", examples=[0.8128])
+    rotor_arm_kg: float = Field(description="rotor arm subassembly with this EPU (m_PMR), kg",
+                                examples=[1.98])
+    thrust_omega: Coefficients | None = Field(
+        None, description="[a2, a1, a0]: thrust N vs speed rad/s (Table 2)",
+        examples=[[1.127e-3, -0.02535, 0.2219]])
+    torque_omega: Coefficients | None = Field(
+        None, description="[b2, b1, b0]: drag torque N*m vs speed rad/s (Table 3)",
+        examples=[[4.293e-5, -1.0095e-3, 0.016363]])
+    thrust_power: Coefficients | None = Field(
+        None, description="[c2, c1, c0]: thrust N vs electrical power W (Table 4)",
+        examples=[[-1.31e-5, 0.09, 3.6702]])
+    max_thrust_n: float | None = Field(None, description="per rotor, N", examples=[152.29])
+    min_thrust_n: float | None = Field(None, description="lowest characterised thrust, N",
+                                       examples=[15.2])
+    reference_density_kg_m3: float | None = Field(
+        None, description="air density of the measurements (default ISA sea level)")
+    sources: dict[str, str] = Field(default_factory=dict,
+                                    description="where each value comes from, by field")
+
+
+class EPUSetupCreate(EPUSetupFields):
+    name: str = Field(min_length=1, max_length=120, examples=["P80 + G32 (our stand)"])
+
+
+class EPUSetupUpdate(Strict):
+    """Changed fields only, and the version the change was made against."""
+
+    version: int
+    name: str | None = Field(None, min_length=1, max_length=120)
+    motor: str | None = None
+    esc: str | None = None
+    propeller: str | None = None
+    propeller_diameter_m: float | None = None
+    rotor_arm_kg: float | None = None
+    thrust_omega: Coefficients | None = None
+    torque_omega: Coefficients | None = None
+    thrust_power: Coefficients | None = None
+    max_thrust_n: float | None = None
+    min_thrust_n: float | None = None
+    reference_density_kg_m3: float | None = None
+    sources: dict[str, str] | None = None
+
+
+class EPUSetupRead(BaseModel):
+    id: int
+    version: int
+    name: str
+    origin: str
+    motor: str
+    esc: str
+    propeller: str
+    propeller_diameter_m: float
+    rotor_arm_kg: float
+    characterised: bool
+    thrust_omega: Coefficients | None
+    torque_omega: Coefficients | None
+    thrust_power: Coefficients | None
+    max_thrust_n: float | None
+    min_thrust_n: float | None
+    omega_max_rad_s: float | None
+    reference_density_kg_m3: float | None
+    measured_points: list | None = None
+    fit_quality: dict | None = None
+    sources: dict[str, str]
+    created_at: datetime | None
+    updated_at: datetime | None
+
+
+class BatteryFields(Strict):
+    manufacturer: str = Field("", max_length=120, examples=["Maxamps"])
+    cells: int = Field(description="cells in series", examples=[12])
+    capacity_ah: float = Field(examples=[22.0])
+    c_rate: float = Field(description="maximum continuous discharge, C", examples=[40.0])
+    mass_kg: float = Field(examples=[5.05])
+    sources: dict[str, str] = Field(default_factory=dict)
+
+
+class BatteryCreate(BatteryFields):
+    name: str = Field(min_length=1, max_length=120, examples=["Our 12S 22Ah"])
+
+
+class BatteryUpdate(Strict):
+    version: int
+    name: str | None = Field(None, min_length=1, max_length=120)
+    manufacturer: str | None = None
+    cells: int | None = None
+    capacity_ah: float | None = None
+    c_rate: float | None = None
+    mass_kg: float | None = None
+    sources: dict[str, str] | None = None
+
+
+class BatteryRead(BaseModel):
+    id: int
+    version: int
+    name: str
+    origin: str
+    manufacturer: str
+    cells: int
+    capacity_ah: float
+    c_rate: float
+    mass_kg: float
+    nominal_voltage_v: float
+    energy_wh: float
+    max_current_a: float
+    specific_energy_wh_per_kg: float
+    sources: dict[str, str]
+    created_at: datetime | None
+    updated_at: datetime | None

@@ -1,0 +1,53 @@
+"""Settings, read from the environment once by the caller (never at import time)."""
+
+from __future__ import annotations
+
+import os
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from platformdirs import user_data_dir
+
+DEFAULT_MAX_BODY_BYTES = 2 * 1024 * 1024
+
+
+def default_database_url() -> str:
+    """An SQLite file in the user's data directory (created on first use)."""
+    folder = Path(user_data_dir("heavylift", appauthor=False))
+    return f"sqlite:///{folder / 'heavylift.db'}"
+
+
+@dataclass(frozen=True)
+class Settings:
+    """What the server needs to start.
+
+    database_url: SQLAlchemy URL (SQLite file by default, postgresql+psycopg://... for
+    PostgreSQL); api_token: when set, writes need ``Authorization: Bearer <token>``;
+    cors_origins: origins allowed by CORS (none by default); max_body_bytes: request
+    bodies above this are refused with 413; data_dir: the seed catalogue (None: data/).
+    """
+
+    database_url: str = field(default_factory=default_database_url)
+    api_token: str | None = None
+    cors_origins: tuple[str, ...] = ()
+    max_body_bytes: int = DEFAULT_MAX_BODY_BYTES
+    data_dir: Path | None = None
+
+    @classmethod
+    def from_env(cls, environ: dict[str, str] | None = None, **overrides) -> "Settings":
+        env = os.environ if environ is None else environ
+        values: dict = {}
+        if env.get("HEAVYLIFT_DATABASE_URL"):
+            values["database_url"] = env["HEAVYLIFT_DATABASE_URL"]
+        if env.get("HEAVYLIFT_API_TOKEN"):
+            values["api_token"] = env["HEAVYLIFT_API_TOKEN"]
+        if env.get("HEAVYLIFT_CORS_ORIGINS"):
+            values["cors_origins"] = tuple(
+                o.strip() for o in env["HEAVYLIFT_CORS_ORIGINS"].split(",") if o.strip()
+            )
+        if env.get("HEAVYLIFT_MAX_BODY_BYTES"):
+            values["max_body_bytes"] = int(env["HEAVYLIFT_MAX_BODY_BYTES"])
+        if env.get("HEAVYLIFT_DATA_DIR"):
+            values["data_dir"] = Path(env["HEAVYLIFT_DATA_DIR"])
+        values.update({k: v for k, v in overrides.items() if v is not None})
+        return cls(**values)

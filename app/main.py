@@ -1,0 +1,58 @@
+"""The application factory: settings -> engine, migrations, seed, routers, guards."""
+
+from __future__ import annotations
+
+import logging
+from contextlib import asynccontextmanager
+
+from fastapi import FastAPI
+from fastapi.middleware.cors import CORSMiddleware
+
+from app import __version__
+from app.api import problems
+from app.api.guards import BodySizeLimit
+from app.api.routes import batteries, configurations, epu_setups, evaluate, health
+from app.catalogue.loader import load_catalogue
+from app.config import Settings
+from app.storage import migrate
+from app.storage.database import make_engine, session_factory
+from app.storage.seed import seed_safely
+
+API_PREFIX = "/api/v1"
+log = logging.getLogger(__name__)
+
+DESCRIPTION = """Sizing, allocation and evaluation of modular heavy-lift multirotors.
+
+Units are SI and named in every field (`mass_kg`, `power_w`); frames are the paper's
+(body X forward, Y left, Z up). Errors are RFC 9457 problem details. Reads are open;
+writes need `Authorization: Bearer <token>` when the server has a token.
+"""
+
+
+def create_app(settings: Settings | None = None) -> FastAPI:
+    """A ready app: the database is migrated and seeded when the app starts (lifespan)."""
+    settings = settings or Settings.from_env()
+    engine = make_engine(settings.database_url)
+
+    @asynccontextmanager
+    async def lifespan(app: FastAPI):
+        migrate.upgrade(engine)
+        added = seed_safely(app.state.sessions, load_catalogue(settings.data_dir))
+        if added:
+            log.info("seeded %d catalogue entries", len(added))
+        yield
+        engine.dispose()
+
+    app = FastAPI(title="heavylift", version=__version__, description=DESCRIPTION,
+                  lifespan=lifespan)
+    app.state.settings = settings
+    app.state.engine = engine
+    app.state.sessions = session_factory(engine)
+    problems.install(app)
+    for module in (health, epu_setups, batteries, configurations, evaluate):
+        app.include_router(module.router, prefix=API_PREFIX)
+    if settings.cors_origins:
+        app.add_middleware(CORSMiddleware, allow_origins=list(settings.cors_origins),
+                           allow_methods=["*"], allow_headers=["*"])
+    app.add_middleware(BodySizeLimit, max_bytes=settings.max_body_bytes)
+    return app

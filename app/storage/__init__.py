@@ -1,0 +1,1 @@
+"""Persistence: SQLAlchemy tables, Alembic glue, seeding and repository functions."""

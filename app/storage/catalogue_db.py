@@ -1,0 +1,69 @@
+"""The stored catalogue as a resolver for app.catalogue.spec.build_configuration."""
+
+from __future__ import annotations
+
+from functools import cached_property
+
+from sqlalchemy import func, select
+from sqlalchemy.orm import Session
+
+from app.catalogue.spec import ConfigurationSpec
+from app.physics.energy import Battery
+from app.physics.errors import UnknownNameError
+from app.physics.mass import ModuleMasses
+from app.physics.propulsion import EPUSetup
+from app.storage.convert import battery_from_row, modules_from_rows, setup_from_row
+from app.storage.models import BatteryRow, ConfigurationRow, EPUSetupRow, ModulePartRow
+
+SPEC_COLUMNS = ("topology", "battery_count", "payload_kg", "tilt_deg", "arm_length_m",
+                "dihedral_deg", "twr", "equipment_kg", "coaxial_spacing_m",
+                "coaxial_thrust_factor", "altitude_m", "temperature_c", "depth_of_discharge",
+                "propulsion_module_kg", "rotors", "name")
+
+
+class DatabaseCatalogue:
+    """Resolves setups and batteries by id or (case-insensitive) name in one session."""
+
+    def __init__(self, session: Session) -> None:
+        self.session = session
+
+    def setup_row(self, key: str | int) -> EPUSetupRow:
+        return self._row(EPUSetupRow, key, "setup")
+
+    def battery_row(self, key: str | int) -> BatteryRow:
+        return self._row(BatteryRow, key, "battery")
+
+    def setup(self, key: str | int) -> EPUSetup:
+        return setup_from_row(self.setup_row(key))
+
+    def battery(self, key: str | int) -> Battery:
+        return battery_from_row(self.battery_row(key))
+
+    @cached_property
+    def modules(self) -> ModuleMasses:
+        return modules_from_rows(list(self.session.scalars(select(ModulePartRow))))
+
+    def all_setups(self) -> list[EPUSetup]:
+        rows = self.session.scalars(select(EPUSetupRow).order_by(EPUSetupRow.id))
+        return [setup_from_row(r) for r in rows]
+
+    def all_batteries(self) -> list[Battery]:
+        rows = self.session.scalars(select(BatteryRow).order_by(BatteryRow.id))
+        return [battery_from_row(r) for r in rows]
+
+    def _row(self, model, key: str | int, field: str):
+        if isinstance(key, int) and not isinstance(key, bool):
+            row = self.session.get(model, key)
+        else:
+            wanted = " ".join(str(key).split()).lower()
+            row = self.session.scalars(select(model).where(func.lower(model.name) == wanted)).first()
+        if row is None:
+            raise UnknownNameError(f"unknown {field} {key!r}", field=field)
+        return row
+
+
+def spec_from_row(row: ConfigurationRow) -> ConfigurationSpec:
+    """The stored configuration as the names-and-numbers spec (setup and battery by id)."""
+    values = {name: getattr(row, name) for name in SPEC_COLUMNS}
+    values.update(setup=row.setup_id, battery=row.battery_id)
+    return ConfigurationSpec.from_mapping(values)

@@ -35,7 +35,8 @@ NAMING = {
 
 class Base(DeclarativeBase):
     metadata = MetaData(naming_convention=NAMING)
-    type_annotation_map = {float: Double, dict[str, Any]: JSON, list[Any]: JSON}
+    type_annotation_map = {float: Double, dict[str, Any]: JSON(none_as_null=True),
+                           list[Any]: JSON(none_as_null=True)}
 
 
 class Versioned:

@@ -1,0 +1,114 @@
+"""POST /api/v1/evaluate and POST /api/v1/sizing."""
+
+import json
+
+import pytest
+
+from app.catalogue import ConfigurationSpec, build_configuration
+from app.physics.evaluate import evaluate
+
+API = "/api/v1"
+BODY = {"topology": "X6", "setup": "Setup 4", "battery": "Maxamps 22Ah", "battery_count": 2,
+        "payload_kg": 15}
+
+
+def test_evaluate_gives_the_physics_contract(client, catalogue):
+    response = client.post(f"{API}/evaluate", json=BODY)
+    assert response.status_code == 200
+    served = response.json()
+    expected = evaluate(build_configuration(ConfigurationSpec.from_mapping(BODY), catalogue)).to_dict()
+    assert set(served) == set(expected)
+    assert served["mass"] == pytest.approx(expected["mass"])
+    for key, value in expected["hover"].items():
+        assert served["hover"][key] == pytest.approx(value, rel=1e-12), key
+    assert served["energy"]["capacity_ratio_ah_per_kw"] == pytest.approx(
+        expected["energy"]["capacity_ratio_ah_per_kw"])
+    assert served["rotors"] == expected["rotors"]
+
+
+def test_infeasible_values_are_null_not_nan(client):
+    response = client.post(f"{API}/evaluate", json={**BODY, "setup": "Setup 1", "battery": "Maxamps 34Ah",
+                                                    "battery_count": 4, "payload_kg": 60, "topology": "X4"})
+    assert response.status_code == 200
+    assert response.json()["hover"]["power_w"] is None and response.json()["feasible"] is False
+    json.loads(response.text)  # strict JSON: no NaN tokens
+
+
+def test_mixed_pack_and_tilt(client):
+    response = client.post(f"{API}/evaluate", json={"topology": "PTX6", "tilt_deg": 30, "setup": "Setup 4",
+                                                    "battery": "Maxamps 8Ah",
+                                                    "batteries": ["Maxamps 8Ah", "Maxamps 22Ah"]})
+    body = response.json()
+    assert body["energy"]["capacity_ah"] == 30 and body["allocation"]["fully_actuated"] is True
+
+
+@pytest.mark.parametrize("body, field", [
+    ({**BODY, "payload_kg": -1}, "payload_kg"),
+    ({**BODY, "topology": "PTX6", "tilt_deg": 91}, "tilt_deg"),
+    ({**BODY, "battery": "Unobtainium 99Ah"}, "battery"),
+    ({**BODY, "wings": 2}, "wings"),
+    ({k: v for k, v in BODY.items() if k != "setup"}, "setup"),
+    ({**BODY, "setup": "Setup 7"}, "setup"),
+    ({**BODY, "rotors": [{"position_m": [1, 0, 0], "axis": [0, 0, 1], "spin": "up"}],
+      "topology": "custom"}, "rotors[0].spin"),
+])
+def test_bad_input_names_the_field(client, body, field):
+    response = client.post(f"{API}/evaluate", json=body)
+    assert response.status_code == 422
+    assert response.headers["content-type"] == "application/problem+json"
+    problem = response.json()
+    assert problem["errors"][0]["field"] == field and problem["errors"][0]["reason"]
+
+
+def test_nan_in_json_is_refused(client):
+    response = client.post(f"{API}/evaluate", content=b'{"topology": "X6", "setup": "Setup 4", '
+                           b'"battery": "Maxamps 22Ah", "payload_kg": NaN}',
+                           headers={"content-type": "application/json"})
+    assert response.status_code == 422
+    assert response.json()["errors"][0]["field"] == "payload_kg"
+
+
+def test_malformed_json_is_a_422(client):
+    response = client.post(f"{API}/evaluate", content=b"{not json",
+                           headers={"content-type": "application/json"})
+    assert response.status_code == 422 and response.json()["status"] == 422
+
+
+def test_sizing_ranks_feasible_configurations(client):
+    response = client.post(f"{API}/sizing", json={"payload_kg": 15, "endurance_min": 12, "limit": 5})
+    assert response.status_code == 200, response.text
+    body = response.json()
+    assert body["feasible_count"] >= 5 and len(body["feasible"]) == 5
+    masses = [c["total_kg"] for c in body["feasible"]]
+    assert masses == sorted(masses)
+    for c in body["feasible"]:
+        assert c["payload_capacity_kg"] >= 15 and c["endurance_min"] >= 12
+        assert 7 <= c["capacity_ratio_ah_per_kw"] <= 10
+        assert c["explanation"][0].startswith("rank ")
+        # Each answer is what POST /evaluate says of the same configuration.
+        check = client.post(f"{API}/evaluate", json={
+            "topology": c["topology"], "tilt_deg": c["tilt_deg"], "setup": c["setup"],
+            "battery": c["battery"], "battery_count": c["battery_count"], "payload_kg": 15}).json()
+        assert check["feasible"] is True
+        assert check["energy"]["endurance_min"] == pytest.approx(c["endurance_min"])
+    assert "Setup 7 (uncharacterised)" in body["skipped"]
+    assert all(m["explanation"] for m in body["nearest_misses"])
+
+
+def test_sizing_constraints_and_impossible_requirements(client):
+    octo = client.post(f"{API}/sizing", json={"payload_kg": 25, "rotor_counts": [8], "setups": ["Setup 6"],
+                                              "rank_by": "endurance", "limit": 3}).json()
+    assert all(c["topology"] in ("+8", "X8", "CX8", "PTX8") and c["setup"] == "Setup 6"
+               for c in octo["feasible"])
+    endurance = [c["endurance_min"] for c in octo["feasible"]]
+    assert endurance == sorted(endurance, reverse=True)
+    impossible = client.post(f"{API}/sizing", json={"payload_kg": 500, "misses": 3}).json()
+    assert impossible["feasible"] == [] and len(impossible["nearest_misses"]) == 3
+    assert any("exceeds" in reason for m in impossible["nearest_misses"] for reason in m["explanation"])
+
+
+def test_sizing_bad_input(client):
+    response = client.post(f"{API}/sizing", json={"payload_kg": -5})
+    assert response.status_code == 422 and response.json()["errors"][0]["field"] == "payload_kg"
+    response = client.post(f"{API}/sizing", json={"payload_kg": 5, "topologies": ["Y9"]})
+    assert response.status_code == 422 and response.json()["errors"][0]["field"] == "topology"

@@ -5,7 +5,13 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Annotated
 
-from fastapi import Depends, Query
+from fastapi import Depends, Path, Query
+
+MAX_ID = 2**63 - 1
+"""Ids are 64-bit integers in every database we store in."""
+
+RowId = Annotated[int, Path(ge=1, le=MAX_ID, description="row id")]
+RefId = Annotated[int | None, Query(ge=1, le=MAX_ID, description="row id")]
 
 
 @dataclass(frozen=True)

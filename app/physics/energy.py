@@ -19,6 +19,7 @@ from app.physics.errors import DomainError
 NOMINAL_CELL_VOLTAGE_V = 3.7
 FULL_CELL_VOLTAGE_V = 4.2
 CAPACITY_RATIO_BAND_AH_PER_KW = (7.0, 10.0)
+MAX_CELLS = 100
 DEFAULT_DEPTH_OF_DISCHARGE = 0.8
 """Share of the nominal energy used before landing (estimate: the paper gives no value;
 80 % is the usual LiPo practice that keeps cells above about 3.5 V)."""
@@ -36,7 +37,8 @@ class Battery:
     sources: Mapping[str, str] = field(default_factory=dict, compare=False, hash=False)
 
     def __post_init__(self) -> None:
-        check.whole(self.cells, "cells", minimum=1)
+        if check.whole(self.cells, "cells", minimum=1) > MAX_CELLS:
+            raise DomainError(f"at most {MAX_CELLS} cells in series, got {self.cells}", field="cells")
         check.positive(self.capacity_ah, "capacity_ah")
         check.positive(self.c_rate, "c_rate")
         check.positive(self.mass_kg, "mass_kg")

@@ -15,6 +15,7 @@ from app.physics.propulsion import EPUSetup
 from app.storage.convert import battery_from_row, modules_from_rows, setup_from_row
 from app.storage.models import BatteryRow, ConfigurationRow, EPUSetupRow, ModulePartRow
 
+MAX_ROW_ID = 2**63 - 1
 SPEC_COLUMNS = ("topology", "battery_count", "payload_kg", "tilt_deg", "arm_length_m",
                 "dihedral_deg", "twr", "equipment_kg", "coaxial_spacing_m",
                 "coaxial_thrust_factor", "altitude_m", "temperature_c", "depth_of_discharge",
@@ -53,7 +54,7 @@ class DatabaseCatalogue:
 
     def _row(self, model, key: str | int, field: str):
         if isinstance(key, int) and not isinstance(key, bool):
-            row = self.session.get(model, key)
+            row = self.session.get(model, key) if 1 <= key <= MAX_ROW_ID else None
         else:
             wanted = " ".join(str(key).split()).lower()
             row = self.session.scalars(select(model).where(func.lower(model.name) == wanted)).first()

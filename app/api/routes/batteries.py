@@ -7,7 +7,7 @@ from typing import Annotated
 from fastapi import APIRouter, Query, Response
 
 from app.api.deps import SessionDep, Writer
-from app.api.paging import PagingDep
+from app.api.paging import PagingDep, RowId
 from app.api.schemas.catalogue import BatteryCreate, BatteryRead, BatteryUpdate
 from app.api.schemas.common import PROBLEMS, PageOut
 from app.storage import repository as repo
@@ -72,13 +72,13 @@ def create_battery(body: BatteryCreate, session: SessionDep):
 
 
 @router.get("/{battery_id}", response_model=BatteryRead, summary="One battery")
-def get_battery(battery_id: int, session: SessionDep):
+def get_battery(battery_id: RowId, session: SessionDep):
     return read(repo.get_row(session, BatteryRow, battery_id, "battery"))
 
 
 @router.patch("/{battery_id}", response_model=BatteryRead, dependencies=[Writer],
               summary="Change a battery (optimistic: send the version you read)")
-def update_battery(battery_id: int, body: BatteryUpdate, session: SessionDep):
+def update_battery(battery_id: RowId, body: BatteryUpdate, session: SessionDep):
     row = repo.get_row(session, BatteryRow, battery_id, "battery")
     changes = body.model_dump(exclude_unset=True, exclude={"version"})
     merged = {c: getattr(row, c) for c in COLUMNS} | changes
@@ -87,7 +87,7 @@ def update_battery(battery_id: int, body: BatteryUpdate, session: SessionDep):
 
 
 @router.delete("/{battery_id}", status_code=204, dependencies=[Writer], summary="Remove a battery")
-def delete_battery(battery_id: int, session: SessionDep):
+def delete_battery(battery_id: RowId, session: SessionDep):
     row = repo.get_row(session, BatteryRow, battery_id, "battery")
     repo.delete_row(session, row, users_of(session, ConfigurationRow.battery_id, row.id,
                                            f"battery {row.name!r}"))

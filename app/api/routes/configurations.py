@@ -7,7 +7,7 @@ from typing import Annotated
 from fastapi import APIRouter, Query, Response
 
 from app.api.deps import CatalogueDep, SessionDep, Writer
-from app.api.paging import PagingDep
+from app.api.paging import PagingDep, RefId, RowId
 from app.api.responses import DataJSONResponse
 from app.api.schemas.common import PROBLEMS, PageOut
 from app.api.schemas.configurations import ConfigurationCreate, ConfigurationRead, ConfigurationUpdate
@@ -59,8 +59,8 @@ def list_configurations(
     paging: PagingDep,
     q: Annotated[str | None, Query(max_length=200, description="name contains")] = None,
     topology: Annotated[str | None, Query(max_length=20)] = None,
-    setup_id: int | None = None,
-    battery_id: int | None = None,
+    setup_id: RefId = None,
+    battery_id: RefId = None,
     origin: Annotated[str | None, Query(pattern="^(seed|user)$")] = None,
     payload_kg_min: float | None = None,
     payload_kg_max: float | None = None,
@@ -84,13 +84,13 @@ def create_configuration(body: ConfigurationCreate, session: SessionDep, catalog
 
 
 @router.get("/{configuration_id}", response_model=ConfigurationRead, summary="One configuration")
-def get_configuration(configuration_id: int, session: SessionDep):
+def get_configuration(configuration_id: RowId, session: SessionDep):
     return read(repo.get_row(session, ConfigurationRow, configuration_id, "configuration"))
 
 
 @router.patch("/{configuration_id}", response_model=ConfigurationRead, dependencies=[Writer],
               summary="Change a configuration (optimistic: send the version you read)")
-def update_configuration(configuration_id: int, body: ConfigurationUpdate, session: SessionDep,
+def update_configuration(configuration_id: RowId, body: ConfigurationUpdate, session: SessionDep,
                          catalogue: CatalogueDep):
     row = repo.get_row(session, ConfigurationRow, configuration_id, "configuration")
     current = {c: getattr(row, c) for c in SPEC_COLUMNS} | {"setup": row.setup_id,
@@ -106,7 +106,7 @@ def update_configuration(configuration_id: int, body: ConfigurationUpdate, sessi
 
 @router.delete("/{configuration_id}", status_code=204, dependencies=[Writer],
                summary="Remove a configuration")
-def delete_configuration(configuration_id: int, session: SessionDep):
+def delete_configuration(configuration_id: RowId, session: SessionDep):
     repo.delete_row(session, repo.get_row(session, ConfigurationRow, configuration_id, "configuration"))
     return Response(status_code=204)
 
@@ -114,6 +114,6 @@ def delete_configuration(configuration_id: int, session: SessionDep):
 @router.get("/{configuration_id}/evaluation", response_class=DataJSONResponse,
             responses={200: {"model": Evaluation, "description": "the Evaluation, derived now"}},
             summary="Evaluate a stored configuration (computed on every request, never stale)")
-def configuration_evaluation(configuration_id: int, session: SessionDep, catalogue: CatalogueDep):
+def configuration_evaluation(configuration_id: RowId, session: SessionDep, catalogue: CatalogueDep):
     row = repo.get_row(session, ConfigurationRow, configuration_id, "configuration")
     return DataJSONResponse(evaluate(build_configuration(spec_from_row(row), catalogue)))

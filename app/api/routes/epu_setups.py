@@ -7,7 +7,7 @@ from typing import Annotated
 from fastapi import APIRouter, Query, Response
 
 from app.api.deps import SessionDep, Writer
-from app.api.paging import PagingDep
+from app.api.paging import PagingDep, RowId
 from app.api.schemas.catalogue import EPUSetupCreate, EPUSetupRead, EPUSetupUpdate
 from app.api.schemas.common import PROBLEMS, PageOut
 from app.storage import repository as repo
@@ -70,13 +70,13 @@ def create_setup(body: EPUSetupCreate, session: SessionDep):
 
 
 @router.get("/{setup_id}", response_model=EPUSetupRead, summary="One EPU setup")
-def get_setup(setup_id: int, session: SessionDep):
+def get_setup(setup_id: RowId, session: SessionDep):
     return read(repo.get_row(session, EPUSetupRow, setup_id, "EPU setup"))
 
 
 @router.patch("/{setup_id}", response_model=EPUSetupRead, dependencies=[Writer],
               summary="Change an EPU setup (optimistic: send the version you read)")
-def update_setup(setup_id: int, body: EPUSetupUpdate, session: SessionDep):
+def update_setup(setup_id: RowId, body: EPUSetupUpdate, session: SessionDep):
     row = repo.get_row(session, EPUSetupRow, setup_id, "EPU setup")
     changes = body.model_dump(exclude_unset=True, exclude={"version"})
     merged = {c: getattr(row, c) for c in COLUMNS} | changes
@@ -85,7 +85,7 @@ def update_setup(setup_id: int, body: EPUSetupUpdate, session: SessionDep):
 
 
 @router.delete("/{setup_id}", status_code=204, dependencies=[Writer], summary="Remove an EPU setup")
-def delete_setup(setup_id: int, session: SessionDep):
+def delete_setup(setup_id: RowId, session: SessionDep):
     row = repo.get_row(session, EPUSetupRow, setup_id, "EPU setup")
     repo.delete_row(session, row, users_of(session, ConfigurationRow.setup_id, row.id,
                                            f"EPU setup {row.name!r}"))

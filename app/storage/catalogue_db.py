@@ -28,10 +28,10 @@ class DatabaseCatalogue:
     def __init__(self, session: Session) -> None:
         self.session = session
 
-    def setup_row(self, key: str | int) -> EPUSetupRow:
+    def setup_row(self, key: str | int):
         return self._row(EPUSetupRow, key, "setup")
 
-    def battery_row(self, key: str | int) -> BatteryRow:
+    def battery_row(self, key: str | int):
         return self._row(BatteryRow, key, "battery")
 
     def setup(self, key: str | int) -> EPUSetup:
@@ -42,7 +42,7 @@ class DatabaseCatalogue:
 
     @cached_property
     def modules(self) -> ModuleMasses:
-        return modules_from_rows(list(self.session.scalars(select(ModulePartRow))))
+        return modules_from_rows(list(self.session.execute(select(ModulePartRow.__table__))))
 
     def all_setups(self) -> list[EPUSetup]:
         rows = self.session.scalars(select(EPUSetupRow).order_by(EPUSetupRow.id))
@@ -53,11 +53,15 @@ class DatabaseCatalogue:
         return [battery_from_row(r) for r in rows]
 
     def _row(self, model, key: str | int, field: str):
+        """The row's columns (a read-only Core row: cheaper than an ORM object)."""
+        table = model.__table__
         if isinstance(key, int) and not isinstance(key, bool):
-            row = self.session.get(model, key) if 1 <= key <= MAX_ROW_ID else None
+            if not 1 <= key <= MAX_ROW_ID:
+                raise UnknownNameError(f"unknown {field} {key!r}", field=field)
+            condition = table.c.id == key
         else:
-            wanted = " ".join(str(key).split()).lower()
-            row = self.session.scalars(select(model).where(func.lower(model.name) == wanted)).first()
+            condition = func.lower(table.c.name) == " ".join(str(key).split()).lower()
+        row = self.session.execute(select(table).where(condition)).first()
         if row is None:
             raise UnknownNameError(f"unknown {field} {key!r}", field=field)
         return row

@@ -7,7 +7,6 @@ from __future__ import annotations
 from app.physics.energy import Battery
 from app.physics.mass import ModuleMasses
 from app.physics.propulsion import STANDARD_DENSITY_KG_M3, EPUModel, EPUSetup, Quadratic
-from app.storage.models import BatteryRow, EPUSetupRow, ModulePartRow
 
 PLATFORM_KEYS = ("propulsion_central_kg", "energy_central_kg", "battery_case_kg",
                  "avionics_kg", "landing_gear_kg")
@@ -76,7 +75,8 @@ def setup_values(setup: EPUSetup) -> dict:
     }
 
 
-def setup_from_row(row: EPUSetupRow) -> EPUSetup:
+def setup_from_row(row) -> EPUSetup:
+    """From an EPUSetupRow or a Core row of the epu_setups table."""
     return setup_from_values({k: getattr(row, k) for k in (
         "name", "motor", "esc", "propeller", "propeller_diameter_m", "rotor_arm_kg",
         "reference_density_kg_m3", "sources", *FIT_FIELDS)})
@@ -105,12 +105,13 @@ def battery_values(battery: Battery, manufacturer: str = "") -> dict:
     }
 
 
-def battery_from_row(row: BatteryRow) -> Battery:
+def battery_from_row(row) -> Battery:
+    """From a BatteryRow or a Core row of the batteries table."""
     return battery_from_values({k: getattr(row, k) for k in (
         "name", "cells", "capacity_ah", "c_rate", "mass_kg", "sources")})
 
 
-def modules_from_rows(rows: list[ModulePartRow]) -> ModuleMasses:
+def modules_from_rows(rows: list) -> ModuleMasses:
     """The platform module masses from their rows (all five keys must be present)."""
     by_key = {row.key: row for row in rows if row.kind == "platform"}
     return ModuleMasses(

@@ -72,8 +72,13 @@ def list_rows(
         column = getattr(model, name)
         order.append(column.desc() if sort.startswith("-") else column.asc())
     order.append(model.id.asc())
-    rows = list(session.scalars(query.order_by(*order).offset((page - 1) * per_page).limit(per_page)))
-    return Page(rows=rows, total=int(total), page=page, per_page=per_page)
+    # Sort and page the narrow ids first, then load only those rows (a "deferred join"):
+    # sorting whole rows with their JSON columns is what makes deep pages slow.
+    ids = list(session.scalars(
+        query.with_only_columns(model.id).order_by(*order).offset((page - 1) * per_page).limit(per_page)
+    ))
+    by_id = {row.id: row for row in session.scalars(select(model).where(model.id.in_(ids)))} if ids else {}
+    return Page(rows=[by_id[i] for i in ids], total=int(total), page=page, per_page=per_page)
 
 
 def get_row(session: Session, model, row_id: int, kind: str):

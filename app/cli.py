@@ -1,4 +1,5 @@
-"""The ``heavylift`` command line: serve, db, evaluate, catalogue, reproduce.
+"""The ``heavylift`` command line: serve, db, evaluate, polytope, failures, catalogue,
+reproduce.
 
 Human-readable tables by default, ``--json`` for machines. Bad input exits with status 2
 and one line on stderr naming the field and the reason.
@@ -8,6 +9,8 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
+from dataclasses import asdict
 import sys
 from pathlib import Path
 
@@ -16,6 +19,8 @@ from app.catalogue import ConfigurationSpec, build_configuration, load_catalogue
 from app.catalogue.reproduce import reproduce_prototype, reproduce_table7
 from app.physics.errors import DomainError
 from app.physics.evaluate import evaluate
+from app.physics.mass import GRAVITY_M_S2
+from app.physics.tilt import tilt_sweep
 
 # Flags of `evaluate`, each a ConfigurationSpec field: (flag, type, help).
 _EVALUATE_FLAGS = (
@@ -49,12 +54,18 @@ def _parser() -> argparse.ArgumentParser:
     parser.add_argument("--version", action="version", version=f"heavylift {__version__}")
     commands = parser.add_subparsers(dest="command", required=True)
 
-    ev = commands.add_parser("evaluate", help="evaluate one configuration")
-    ev.add_argument("file", nargs="?", help="JSON file with configuration fields (flags override)")
-    ev.add_argument("--preset", help="start from a named configuration of the catalogue")
-    for name, kind, text in _EVALUATE_FLAGS:
-        ev.add_argument("--" + name.replace("_", "-"), dest=name, type=kind, help=text)
-    ev.add_argument("--json", action="store_true", help="print the Evaluation as JSON")
+    for command, text in (("evaluate", "evaluate one configuration"),
+                          ("polytope", "the zero-moment force polytope (and a tilt sweep)"),
+                          ("failures", "single and double rotor failures: hover margin left")):
+        sub = commands.add_parser(command, help=text)
+        sub.add_argument("file", nargs="?", help="JSON file with configuration fields (flags override)")
+        sub.add_argument("--preset", help="start from a named configuration of the catalogue")
+        for name, kind, flag_help in _EVALUATE_FLAGS:
+            sub.add_argument("--" + name.replace("_", "-"), dest=name, type=kind, help=flag_help)
+        sub.add_argument("--json", action="store_true", help="print JSON")
+        if command == "polytope":
+            sub.add_argument("--tilt-sweep", action="store_true",
+                             help="PTX6/PTX8: hover power, forces and authority at 10-40 deg tilt")
 
     cat = commands.add_parser("catalogue", help="list EPU setups, batteries, modules")
     cat.add_argument("--json", action="store_true", help="everything, with sources, as JSON")
@@ -68,6 +79,7 @@ def _parser() -> argparse.ArgumentParser:
     serve.add_argument("--port", type=int, default=8000)
     serve.add_argument("--database-url", help="SQLAlchemy URL (default: SQLite in the user data dir)")
     serve.add_argument("--log-level", default="info")
+    serve.add_argument("--workers", type=int, default=1, help="server processes (default 1)")
 
     db = commands.add_parser("db", help="database migrations")
     db.add_argument("action", choices=("upgrade", "downgrade", "current"))
@@ -145,7 +157,12 @@ def _serve(args: argparse.Namespace) -> None:
             f"host: refusing to listen on {args.host} without HEAVYLIFT_API_TOKEN set "
             "(writes would be open to the network)"
         )
-    uvicorn.run(create_app(settings), host=args.host, port=args.port, log_level=args.log_level)
+    if args.workers > 1:  # each worker process builds its app from the environment
+        os.environ["HEAVYLIFT_DATABASE_URL"] = settings.database_url
+        uvicorn.run("app.main:create_app", factory=True, workers=args.workers, host=args.host,
+                    port=args.port, log_level=args.log_level)
+    else:
+        uvicorn.run(create_app(settings), host=args.host, port=args.port, log_level=args.log_level)
 
 
 def _is_loopback(host: str) -> bool:
@@ -182,9 +199,21 @@ def main(argv: list[str] | None = None) -> int:
             _db(args)
             return 0
         catalogue = load_catalogue()
-        if args.command == "evaluate":
-            result = evaluate(build_configuration(_spec(args, catalogue), catalogue)).to_dict()
-            _emit(result, args.json, cli_render.evaluation)
+        if args.command in ("evaluate", "polytope", "failures"):
+            configuration = build_configuration(_spec(args, catalogue), catalogue)
+            result = evaluate(configuration).to_dict()
+            if args.command == "evaluate":
+                _emit(result, args.json, cli_render.evaluation)
+            elif args.command == "failures":
+                _emit({"configuration": result["configuration"], "authority": result["authority"],
+                       "failures": result["failures"]}, args.json, cli_render.failures)
+            else:
+                payload = {"configuration": result["configuration"], "polytope": result["polytope"],
+                           "authority": result["authority"],
+                           "hover_weight_n": result["mass"]["total_kg"] * GRAVITY_M_S2}
+                if args.tilt_sweep:
+                    payload["tilt_sweep"] = [asdict(p) for p in tilt_sweep(configuration)]
+                _emit(payload, args.json, cli_render.polytope)
         elif args.command == "catalogue":
             _emit(_catalogue_data(catalogue), args.json, cli_render.catalogue)
         elif args.what == "table7":

@@ -113,3 +113,53 @@ def catalogue(data: dict) -> str:
         "Configurations: " + ", ".join(data["configurations"]),
         "Every value's source: heavylift catalogue --json",
     ])
+
+
+def _title(c: dict) -> str:
+    tilt = f" · tilt {fmt(c['tilt_deg'], 0)}°" if c["topology"].startswith("PT") else ""
+    return f"{c['topology']}{tilt} · {c['setup']} · {c['battery']} · payload {fmt(c['payload_kg'], 1)} kg"
+
+
+def polytope(data: dict) -> str:
+    """The force polytope report (and the tilt sweep when present)."""
+    p, a = data["polytope"], data["authority"]
+    shapes: dict[str, int] = {}
+    for shape in p["face_shapes"]:
+        shapes[shape] = shapes.get(shape, 0) + 1
+    kinds = {0: "a point", 1: "a segment on the z axis (planar rotors: vertical force only)",
+             2: "a polygon", 3: "a polyhedron"}
+    rows = [
+        ["dimension", f"{p['dimension']}: {kinds[p['dimension']]}"],
+        ["vertices", str(len(p["vertices"]))],
+        ["faces", ", ".join(f"{n} {s}{'s' if n > 1 else ''}" for s, n in shapes.items()) or "-"],
+        ["volume", f"{p['volume_n3']:.3g} N³"],
+        ["max vertical force", f"{fmt(p['max_fz_n'], 1)} N"],
+        ["hover weight", f"{fmt(data['hover_weight_n'], 1)} N"],
+        ["lateral force at hover, any direction", f"{fmt(p['max_lateral_at_hover_n'], 1)} N"],
+        ["ACAI [f_z, tau]", fmt(a["acai"])],
+        ["ACAI whole wrench", fmt(a["acai_6dof"]) if a["acai_6dof"] is not None else "- (underactuated)"],
+    ]
+    out = [_title(data["configuration"]), "", table(["zero-moment force set", "value"], rows)]
+    if data.get("tilt_sweep"):
+        sweep = [[fmt(t["tilt_deg"], 0), fmt(t["hover_power_w"], 0), fmt(t["power_increase_pct"], 1),
+                  fmt(t["max_fz_n"], 1), fmt(t["max_lateral_at_hover_n"], 1),
+                  fmt(t["payload_capacity_kg"], 1), fmt(t["acai_6dof"])] for t in data["tilt_sweep"]]
+        out += ["", "Tilt sweep (section 3.4)", table(
+            ["tilt °", "hover W", "+power %", "max f_z N", "lateral N", "payload kg", "ACAI 6-DOF"], sweep)]
+    return "\n".join(out)
+
+
+def failures(data: dict) -> str:
+    """The rotor-failure table."""
+    rows = [[",".join(str(i + 1) for i in f["failed_rotors"]), "yes" if f["can_hover"] else "NO",
+             fmt(f["acai"]), fmt(f["acai_6dof"]) if f["acai_6dof"] is not None else "-",
+             fmt(f["max_lateral_at_hover_n"], 1), f["rank"]] for f in data["failures"]]
+    a = data["authority"]
+    head = (f"{_title(data['configuration'])}\n\nintact: ACAI {fmt(a['acai'])}"
+            + (f", whole wrench {fmt(a['acai_6dof'])}" if a["acai_6dof"] is not None else ""))
+    singles = [f for f in data["failures"] if len(f["failed_rotors"]) == 1]
+    summary = (f"survives {sum(f['can_hover'] for f in singles)} of {len(singles)} single failures, "
+               f"{sum(f['can_hover'] for f in data['failures'] if len(f['failed_rotors']) == 2)} of "
+               f"{len(data['failures']) - len(singles)} double failures (rotors numbered from 1)")
+    return "\n".join([head, summary, "", table(
+        ["failed", "hovers", "ACAI", "ACAI 6-DOF", "lateral N", "rank"], rows)])

@@ -99,6 +99,7 @@ def main() -> None:
     parser.add_argument("--requests", type=int, default=2000)
     parser.add_argument("--concurrency", type=int, default=4)
     parser.add_argument("--configurations", type=int, default=10_000)
+    parser.add_argument("--workers", type=int, default=1, help="uvicorn worker processes")
     args = parser.parse_args()
 
     folder = Path(tempfile.mkdtemp(prefix="heavylift-bench-"))
@@ -108,7 +109,8 @@ def main() -> None:
     script = Path(sys.executable).with_name("heavylift")
     command = [str(script)] if script.exists() else [sys.executable, "-m", "app.cli"]
     server = subprocess.Popen([*command, "serve", "--port", str(port), "--database-url", url,
-                               "--log-level", "warning"], env={**os.environ, "HEAVYLIFT_API_TOKEN": ""})
+                               "--log-level", "warning", "--workers", str(args.workers)],
+                              env={**os.environ, "HEAVYLIFT_API_TOKEN": ""})
     base = f"http://127.0.0.1:{port}"
     try:
         for _ in range(300):
@@ -131,7 +133,7 @@ def main() -> None:
         server.wait(timeout=15)
 
     p50 = statistics.median
-    print(f"server: uvicorn, SQLite, {args.configurations:,} configurations stored; load from the "
+    print(f"server: uvicorn x{args.workers}, SQLite, {args.configurations:,} configurations stored; load from the "
           f"same 2-core machine; throughput with {args.concurrency} connections, latency with 1")
     print(f"GET  /health    {health_rps:8.0f} req/s   (floor: framework and database)")
     print(f"POST /evaluate  {evaluate_rps:8.0f} req/s   p50 {p50(evaluate_ms):6.2f} ms   "
@@ -144,6 +146,7 @@ def main() -> None:
         "list_p50_ms": round(p50(list_ms), 2),
         "health_rps": round(health_rps, 1),
         "evaluate_vs_health_ratio": round(evaluate_rps / health_rps, 3),
+        "workers": args.workers,
     }))
 
 

@@ -1,8 +1,11 @@
 """Sizing speed: one evaluate(), and the vectorised core over a million configurations.
 
 Prints evaluations per second of the vectorised core against a plain per-configuration
-loop of evaluate() run side by side on the same machine; the last line is JSON:
-{"evaluate_us": ..., "vectorised_configs_per_s": ..., "ratio_vs_loop": ...}.
+loop of evaluate(envelope=False) (the sizing evaluation: mass, hover, energy,
+allocation) run side by side on the same machine, and the time of the full evaluate()
+with the force polytope and failure table; the last line is JSON:
+{"evaluate_us": ..., "evaluate_with_envelope_us": ..., "vectorised_configs_per_s": ...,
+ "ratio_vs_loop": ...}.
 
     python benchmarks/sizing.py [--payloads 417] [--loop 2000] [--repeat 3]
 """
@@ -66,24 +69,30 @@ def main() -> None:
             payload_kg=float(grid.payloads_kg[i["payload"][0]]),
         ), catalogue))
 
-    def loop() -> None:
-        for configuration in configurations:
-            evaluate(configuration)
+    def loop(envelope: bool):
+        def run() -> None:
+            for configuration in configurations:
+                evaluate(configuration, envelope=envelope)
+        return run
 
-    loop()
-    loop_s = best_of(args.repeat, loop)
+    loop(False)()
+    loop_s = best_of(args.repeat, loop(False))
     evaluate_us = 1e6 * loop_s / len(configurations)
     loop_rate = len(configurations) / loop_s
+    loop(True)()  # fills the per-layout polytope caches, as a running server has them
+    full_us = 1e6 * best_of(args.repeat, loop(True)) / len(configurations)
 
     print(f"grid: {grid.size:,} configurations "
           f"({len(layouts)} topologies x {len(setups)} setups x {len(batteries)} batteries "
           f"x 4 counts x {args.payloads} payloads)")
     print(f"vectorised core:          {vector_s:8.3f} s  {vector_rate:14,.0f} configurations/s")
-    print(f"loop of evaluate() (n={len(configurations)}): {evaluate_us:8.1f} us each "
+    print(f"loop of evaluate(envelope=False) (n={len(configurations)}): {evaluate_us:8.1f} us each "
           f"{loop_rate:10,.0f} configurations/s")
+    print(f"evaluate() with polytope, authority and failure table (caches warm): {full_us:8.1f} us")
     print(f"ratio vectorised / loop:  {vector_rate / loop_rate:8.0f}x")
     print(json.dumps({
         "evaluate_us": round(evaluate_us, 1),
+        "evaluate_with_envelope_us": round(full_us, 1),
         "vectorised_configs_per_s": round(vector_rate),
         "ratio_vs_loop": round(vector_rate / loop_rate, 1),
     }))

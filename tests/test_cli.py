@@ -79,3 +79,18 @@ def test_bad_input_exits_nonzero_with_one_line(args, message):
     assert run.stdout == ""
     lines = run.stderr.strip().splitlines()
     assert len(lines) == 1 and message in lines[0]
+
+
+def test_polytope_and_failures_commands():
+    run = heavylift("polytope", "--topology", "PTX8", "--tilt-deg", "20", "--setup", "Setup 4",
+                    "--battery", "Maxamps 22Ah", "--tilt-sweep")
+    assert run.returncode == 0, run.stderr
+    assert "16 triangles, 8 rectangles" in run.stdout and "Tilt sweep" in run.stdout
+    data = json.loads(heavylift("polytope", "--topology", "PTX6", "--json").stdout)
+    assert data["polytope"]["face_shapes"] == ["rhombus"] * 6
+    run = heavylift("failures", "--topology", "X4", "--setup", "Setup 4", "--battery", "Maxamps 22Ah")
+    assert run.returncode == 0 and "survives 0 of 4 single failures" in run.stdout
+    failures = json.loads(heavylift("failures", "--topology", "X8", "--json").stdout)["failures"]
+    assert all(f["can_hover"] for f in failures if len(f["failed_rotors"]) == 1)
+    bad = heavylift("polytope", "--topology", "X6", "--tilt-sweep")
+    assert bad.returncode == 2 and "topology: a tilt sweep needs" in bad.stderr

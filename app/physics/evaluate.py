@@ -18,8 +18,11 @@ from app.physics import batch
 from app.physics.allocation import WRENCH_ROWS, allocation_matrix, rank
 from app.physics.configuration import Configuration
 from app.physics.geometry import Layout
+from app.physics.envelope import Authority, PolytopeSummary
+from app.physics.envelope import envelope as envelope_of
 from app.physics.hover import HoverShares, hover_thrust_shares
-from app.physics.mass import energy_module_kg, propulsion_module_kg
+from app.physics.mass import GRAVITY_M_S2, energy_module_kg, propulsion_module_kg
+from app.physics.wrench import FailureCase
 
 _NAN3 = (math.nan, math.nan, math.nan)
 
@@ -101,6 +104,9 @@ class RotorInfo:
 
 @dataclass(frozen=True)
 class Evaluation:
+    """Everything about one configuration. polytope, authority and failures are None when
+    evaluate() was asked for the sizing part only (envelope=False)."""
+
     configuration: dict
     mass: MassBudget
     propulsion: PropulsionSummary
@@ -112,6 +118,9 @@ class Evaluation:
     reasons: list[str]
     warnings: list[str]
     sources: dict[str, str]
+    polytope: PolytopeSummary | None = None
+    authority: Authority | None = None
+    failures: list[FailureCase] | None = None
 
     def to_dict(self) -> dict:
         """JSON-ready: NaN becomes None, tuples become lists."""
@@ -206,9 +215,11 @@ def evaluate_many(configurations: Sequence[Configuration]) -> batch.SizingResult
     return batch.size(inputs_for(configurations))
 
 
-def evaluate(configuration: Configuration) -> Evaluation:
+def evaluate(configuration: Configuration, envelope: bool = True) -> Evaluation:
     """Everything heavylift says about one configuration.
 
+    envelope: also the force polytope, control authority and the single and double
+    rotor-failure table (cached per layout and setup; the weight-dependent part is cheap).
     Raises UncharacterisedError for a setup without fits; infeasible designs are
     returned with ``feasible`` False and the reasons.
     """
@@ -231,7 +242,16 @@ def evaluate(configuration: Configuration) -> Evaluation:
     gamma_rank = rank(gamma)
 
     warnings = batch.advisories(r, q) + _estimate_warnings(c)
+    extra = {}
+    if envelope:
+        polytope, authority, failures = envelope_of(c, r["total_kg"] * GRAVITY_M_S2, sigma)
+        extra = {"polytope": polytope, "authority": authority, "failures": failures}
+        if not authority.can_hover:
+            warnings.append(
+                f"no control margin at hover (ACAI {authority.acai:.2f}): the rotors cannot "
+                "give thrust and all three moments around the hover point")
     return Evaluation(
+        **extra,
         configuration=_summary(c),
         mass=MassBudget(
             total_kg=r["total_kg"],

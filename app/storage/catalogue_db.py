@@ -28,6 +28,11 @@ class DatabaseCatalogue:
     def __init__(self, session: Session) -> None:
         self.session = session
 
+    @cached_property
+    def _connection(self):
+        """Core statements on the session's connection: cheaper than ORM execution."""
+        return self.session.connection()
+
     def setup_row(self, key: str | int):
         return self._row(EPUSetupRow, key, "setup")
 
@@ -42,7 +47,7 @@ class DatabaseCatalogue:
 
     @cached_property
     def modules(self) -> ModuleMasses:
-        return modules_from_rows(list(self.session.execute(select(ModulePartRow.__table__))))
+        return modules_from_rows(list(self._connection.execute(select(ModulePartRow.__table__))))
 
     def all_setups(self) -> list[EPUSetup]:
         rows = self.session.scalars(select(EPUSetupRow).order_by(EPUSetupRow.id))
@@ -61,7 +66,7 @@ class DatabaseCatalogue:
             condition = table.c.id == key
         else:
             condition = func.lower(table.c.name) == " ".join(str(key).split()).lower()
-        row = self.session.execute(select(table).where(condition)).first()
+        row = self._connection.execute(select(table).where(condition)).first()
         if row is None:
             raise UnknownNameError(f"unknown {field} {key!r}", field=field)
         return row

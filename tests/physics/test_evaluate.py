@@ -156,3 +156,37 @@ def test_vectorised_core_marks_uncharacterised_rows(configure):
     assert result.flags[0] & batch.UNCHARACTERISED
     assert math.isnan(result.hover_power_w[0])
     assert not result.flags[1] & batch.UNCHARACTERISED
+
+
+def test_evaluation_carries_polytope_authority_and_failures(configure):
+    d = evaluate(configure(topology="PTX6", tilt_deg=20, setup="Setup 4", battery="Maxamps 22Ah",
+                           battery_count=2, payload_kg=15)).to_dict()
+    p = d["polytope"]
+    assert p["dimension"] == 3 and len(p["vertices"]) == 8 and p["face_shapes"] == ["rhombus"] * 6
+    assert p["max_fz_n"] == pytest.approx(d["propulsion"]["max_vertical_force_n"])
+    assert p["rotor_max_thrust_n"] == pytest.approx([152.29] * 6, abs=0.01)
+    assert p["max_lateral_at_hover_n"] > 0 and p["volume_n3"] > 0
+    assert d["authority"]["can_hover"] and d["authority"]["acai_6dof"] > 0
+    assert len(d["failures"]) == 6 + 15
+    assert set(d["failures"][0]) >= {"failed_rotors", "can_hover", "acai"}
+
+
+def test_sizing_only_evaluation_leaves_the_envelope_out(configure):
+    ev = evaluate(configure(topology="X6", setup="Setup 4", battery="Maxamps 22Ah"), envelope=False)
+    assert ev.polytope is None and ev.failures is None
+    full = evaluate(configure(topology="X6", setup="Setup 4", battery="Maxamps 22Ah"))
+    assert full.hover == ev.hover and full.mass == ev.mass
+
+
+def test_tilt_sweep_prices_tilt_in_power_and_pays_in_lateral_force(configure):
+    from app.physics.tilt import tilt_sweep
+
+    points = tilt_sweep(configure(topology="PTX8", setup="Setup 4", battery="Maxamps 22Ah",
+                                  battery_count=2, payload_kg=15))
+    assert [p.tilt_deg for p in points] == [10, 20, 30, 40]
+    powers = [p.hover_power_w for p in points]
+    lateral = [p.max_lateral_at_hover_n for p in points]
+    assert powers == sorted(powers) and points[0].power_increase_pct > 0
+    assert lateral == sorted(lateral)
+    # Per-rotor thrust grows as 1/cos(tilt); with it the vertical force left shrinks as cos.
+    assert points[2].max_fz_n == pytest.approx(8 * 152.29 * math.cos(math.radians(30)), rel=1e-4)

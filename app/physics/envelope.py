@@ -1,0 +1,66 @@
+"""What a configuration can push and what is left when rotors fail: the parts of the
+Evaluation that come from the force polytope and the attainable wrench set."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from app.physics.configuration import Configuration
+from app.physics.polytope import force_polytope
+from app.physics.wrench import FailureCase, analyse
+
+
+@dataclass(frozen=True)
+class PolytopeSummary:
+    """The zero-moment force set, N, body frame (see app.physics.polytope)."""
+
+    dimension: int
+    vertices: list[list[float]]
+    faces: list[list[int]]
+    face_shapes: list[str]
+    triangles: list[list[int]]
+    volume_n3: float
+    max_fz_n: float
+    max_lateral_at_hover_n: float  # available in every horizontal direction at hover
+    rotor_max_thrust_n: list[float]
+
+
+@dataclass(frozen=True)
+class Authority:
+    """Control authority of the intact aircraft at hover (Du et al.'s ACAI)."""
+
+    can_hover: bool
+    acai: float  # over [f_z, tau], N and N*m
+    acai_6dof: float | None  # over the whole wrench, fully actuated layouts only
+
+
+def rotor_limits_n(configuration: Configuration, density_ratio: float) -> np.ndarray:
+    """Per-rotor maximum thrust at the operating air density, N."""
+    model = configuration.setup.require_model()
+    return np.full(configuration.layout.rotor_count, model.max_thrust_n * density_ratio)
+
+
+def envelope(configuration: Configuration, weight_n: float, density_ratio: float,
+             failure_depth: int = 2) -> tuple[PolytopeSummary, Authority, list[FailureCase]]:
+    """Polytope, authority and the single/double failure table at hover weight ``weight_n``."""
+    layout = configuration.layout
+    ratio = configuration.setup.require_model().torque_per_thrust_m
+    limits = rotor_limits_n(configuration, density_ratio)
+    polytope = force_polytope(layout, limits, ratio)
+    intact, *failures = analyse(layout, limits, ratio, weight_n, depth=failure_depth)
+    lateral = intact.max_lateral_at_hover_n
+    summary = PolytopeSummary(
+        dimension=polytope.dimension,
+        vertices=polytope.vertices.tolist(),
+        faces=[list(face) for face in polytope.faces],
+        face_shapes=list(polytope.face_shapes),
+        triangles=polytope.triangles.tolist(),
+        volume_n3=polytope.volume_n3,
+        max_fz_n=polytope.max_fz_n,
+        max_lateral_at_hover_n=lateral,
+        rotor_max_thrust_n=limits.tolist(),
+    )
+    authority = Authority(can_hover=intact.can_hover, acai=intact.acai, acai_6dof=intact.acai_6dof)
+    return summary, authority, failures

@@ -1,0 +1,209 @@
+"""The exact zero-moment force polytope of a rotor layout.
+
+All body forces f = H t the rotors can produce with zero total moment M t = 0 (thrust
+moments and drag torques, the lower block of eq. 17 in thrust space) and 0 <= t_i <=
+f_max,i. With t = Z z, Z an orthonormal basis of null(M), the feasible set is the
+polytope {z : 0 <= Z z <= f_max} in d = N - rank(M) dimensions; its vertices are the
+points where d independent bounds are active. They are enumerated exactly (every choice
+of d rotors, each at its lower or upper bound, solved as one batched linear system) and
+mapped to force space, where Qhull gives the facets. No direction is sampled.
+
+Planar layouts produce only vertical force: the set is a segment on the z axis
+(dimension 1). Forces in N, body frame (X forward, Y left, Z up).
+"""
+
+from __future__ import annotations
+
+import itertools
+from dataclasses import dataclass
+from functools import lru_cache
+
+import numpy as np
+from scipy.spatial import ConvexHull
+
+from app.physics.allocation import RANK_TOLERANCE, thrust_allocation_matrix
+from app.physics.geometry import Layout
+from app.physics.shapes import polygon_shape
+
+_FEASIBLE_TOL = 1e-9
+
+
+@dataclass(frozen=True)
+class ForcePolytope:
+    """A convex set of body forces, N.
+
+    dimension: 0 (a point), 1 (a segment), 2 (a polygon) or 3 (a polyhedron).
+    vertices (V, 3); faces: polygons as vertex indices, counter-clockwise seen from
+    outside (3-D; for 2-D the polygon itself); face_shapes: one name per face;
+    triangles (T, 3): a triangulated mesh of the boundary for display; equations (F, 4):
+    unit outward normal n and offset c of each face, n.f + c <= 0 inside (3-D only);
+    rotor_max_thrust_n: the per-rotor limits used (0 for a failed rotor).
+    """
+
+    dimension: int
+    vertices: np.ndarray
+    faces: tuple[tuple[int, ...], ...]
+    face_shapes: tuple[str, ...]
+    triangles: np.ndarray
+    equations: np.ndarray
+    volume_n3: float
+    rotor_max_thrust_n: np.ndarray
+
+    @property
+    def max_fz_n(self) -> float:
+        return float(self.vertices[:, 2].max())
+
+    @property
+    def min_fz_n(self) -> float:
+        return float(self.vertices[:, 2].min())
+
+    def support(self, direction: np.ndarray) -> np.ndarray:
+        """max over the set of direction . f; direction (3,) or (K, 3)."""
+        return (np.atleast_2d(direction) @ self.vertices.T).max(axis=1)
+
+    def lateral_at(self, fz_n: float) -> float:
+        """Largest horizontal force available in every direction at vertical force fz_n:
+        the radius of the largest disc about (0, 0, fz_n) in the slice at that height.
+        0 for sets without horizontal extent; negative when fz_n is not attainable."""
+        if self.dimension < 3:
+            attainable = self.min_fz_n - 1e-9 <= fz_n <= self.max_fz_n + 1e-9
+            return 0.0 if attainable else -1.0
+        normals, offsets = self.equations[:, :3], self.equations[:, 3]
+        slack = -(normals[:, 2] * fz_n + offsets)  # >= 0 inside for every face
+        if np.any(slack < -1e-9 * max(1.0, abs(fz_n))):
+            return -1.0
+        horizontal = np.hypot(normals[:, 0], normals[:, 1])
+        sides = horizontal > 1e-12
+        return float((slack[sides] / horizontal[sides]).min()) if np.any(sides) else float("inf")
+
+
+def force_polytope(
+    layout: Layout,
+    max_thrust_n: np.ndarray | float,
+    torque_per_thrust_m: float,
+    failed: tuple[int, ...] = (),
+) -> ForcePolytope:
+    """The zero-moment force set of ``layout`` with per-rotor limits (failed rotors: 0).
+
+    Cached: layouts are immutable and the set does not depend on the aircraft's weight.
+    """
+    limits = np.broadcast_to(np.asarray(max_thrust_n, dtype=float), (layout.rotor_count,)).copy()
+    limits[list(failed)] = 0.0
+    return _cached(layout, tuple(np.round(limits, 12)), round(torque_per_thrust_m, 15))
+
+
+@lru_cache(maxsize=2048)
+def _cached(layout: Layout, limits: tuple[float, ...], torque_per_thrust_m: float) -> ForcePolytope:
+    upper = np.array(limits)
+    matrix = thrust_allocation_matrix(layout, torque_per_thrust_m)
+    live = upper > 0
+    forces, moments = matrix[:3, live], matrix[3:, live]
+    points = _vertices(forces, moments, upper[live])
+    return _hull(points, upper)
+
+
+def _vertices(forces: np.ndarray, moments: np.ndarray, upper: np.ndarray) -> np.ndarray:
+    """Force-space images of the vertices of {t : M t = 0, 0 <= t <= upper}."""
+    n = upper.size
+    if n == 0:
+        return np.zeros((1, 3))
+    _, singular, vt = np.linalg.svd(moments)
+    rank_m = int(np.sum(singular > RANK_TOLERANCE * max(singular.max(initial=0.0), 1e-300)))
+    basis = vt[rank_m:].T  # (n, d) orthonormal basis of null(M)
+    d = basis.shape[1]
+    if d == 0:
+        return np.zeros((1, 3))
+    subsets, patterns = _combinations(n, d)  # (S, d) rotor indices, (d, 2^d) bound choices
+    systems = basis[subsets]  # (S, d, d): rows Z_i of the d active rotors
+    regular = np.abs(np.linalg.det(systems)) > 1e-12
+    subsets, inverses = subsets[regular], np.linalg.inv(systems[regular])
+    bounds = upper[subsets][:, :, None] * patterns[None]  # (S, d, 2^d): 0 or f_max,i
+    z = inverses @ bounds  # (S, d, 2^d): every vertex candidate of every subset
+    thrusts = np.swapaxes(basis @ z, 1, 2).reshape(-1, n)
+    slack = _FEASIBLE_TOL * upper.max()
+    ok = np.all((thrusts >= -slack) & (thrusts <= upper + slack), axis=1)
+    return np.clip(thrusts[ok], 0.0, upper) @ forces.T
+
+
+@lru_cache(maxsize=64)
+def _combinations(n: int, d: int) -> tuple[np.ndarray, np.ndarray]:
+    subsets = np.array(list(itertools.combinations(range(n), d)), dtype=int).reshape(-1, d)
+    patterns = np.array(list(itertools.product((0.0, 1.0), repeat=d))).T.reshape(d, -1)
+    return subsets, patterns
+
+
+def _hull(points: np.ndarray, upper: np.ndarray) -> ForcePolytope:
+    scale = max(float(np.abs(points).max()), 1.0)
+    points = _unique(points, 1e-9 * scale)
+    centre = points.mean(axis=0)
+    _, singular, directions = np.linalg.svd(points - centre)
+    dimension = int(np.sum(singular > 1e-9 * scale))
+    empty_triangles = np.zeros((0, 3), dtype=int)
+    if dimension == 0:
+        return ForcePolytope(0, points[:1], (), (), empty_triangles, np.zeros((0, 4)), 0.0, upper)
+    if dimension == 1:
+        along = (points - centre) @ directions[0]
+        ends = points[[np.argmin(along), np.argmax(along)]]
+        return ForcePolytope(1, ends, (), (), empty_triangles, np.zeros((0, 4)), 0.0, upper)
+    if dimension == 2:
+        planar = (points - centre) @ directions[:2].T
+        order = ConvexHull(planar).vertices  # counter-clockwise in the plane
+        vertices = points[order]
+        face = tuple(range(len(order)))
+        fan = np.array([(0, i, i + 1) for i in range(1, len(order) - 1)], dtype=int)
+        return ForcePolytope(2, vertices, (face,), (polygon_shape(vertices),), fan,
+                             np.zeros((0, 4)), 0.0, upper)
+    hull = ConvexHull(points)
+    used = np.unique(hull.simplices)
+    vertices = points[used]
+    remap = np.full(len(points), -1, dtype=int)
+    remap[used] = np.arange(len(used))
+    triangles = _outward(remap[hull.simplices], vertices, hull.equations[:, :3])
+    faces, equations = _faces(hull, remap, vertices, triangles)
+    corners = vertices.tolist()
+    shapes = tuple(polygon_shape([corners[i] for i in face]) for face in faces)
+    return ForcePolytope(3, vertices, faces, shapes, triangles, equations, float(hull.volume), upper)
+
+
+def _unique(points: np.ndarray, tol: float) -> np.ndarray:
+    keys = np.round(points / tol).astype(np.int64)
+    order = np.lexsort(keys.T)
+    keys = keys[order]
+    new = np.ones(len(keys), dtype=bool)
+    new[1:] = np.any(keys[1:] != keys[:-1], axis=1)
+    return points[order[new]]
+
+
+def _faces(hull: ConvexHull, remap: np.ndarray, vertices: np.ndarray, triangles: np.ndarray):
+    """Merge Qhull's coplanar triangles into polygons, ordered counter-clockwise from outside."""
+    equations = hull.equations
+    scale = max(float(np.abs(vertices).max()), 1.0)
+    keys = np.round(np.column_stack([equations[:, :3] * 1e7, equations[:, 3] * 1e5 / scale]))
+    _, first, group_of = np.unique(keys, axis=0, return_index=True, return_inverse=True)
+    group_of = group_of.ravel()
+    sizes = np.bincount(group_of)
+    faces = {int(g): tuple(triangles[first[g]].tolist()) for g in np.flatnonzero(sizes == 1)}
+    for g in np.flatnonzero(sizes > 1):
+        corners = np.unique(remap[hull.simplices[group_of == g]])
+        faces[int(g)] = _ccw(corners, vertices, equations[first[g], :3])
+    order = np.argsort(first)
+    return tuple(faces[int(g)] for g in order), equations[first[order]]
+
+
+def _ccw(corners: np.ndarray, vertices: np.ndarray, normal: np.ndarray) -> tuple[int, ...]:
+    points = vertices[corners]
+    offsets = points - points.mean(axis=0)
+    u = offsets[0] / np.linalg.norm(offsets[0])
+    v = np.array([normal[1] * u[2] - normal[2] * u[1], normal[2] * u[0] - normal[0] * u[2],
+                  normal[0] * u[1] - normal[1] * u[0]])
+    order = np.argsort(np.arctan2(offsets @ v, offsets @ u))
+    return tuple(int(i) for i in corners[order])
+
+
+def _outward(triangles: np.ndarray, vertices: np.ndarray, normals: np.ndarray) -> np.ndarray:
+    """Triangles wound counter-clockwise seen from outside (along each facet's normal)."""
+    a, b, c = (vertices[triangles[:, k]] for k in range(3))
+    inward = np.einsum("ij,ij->i", np.cross(b - a, c - a), normals) < 0
+    triangles = triangles.copy()
+    triangles[inward] = triangles[inward][:, [0, 2, 1]]
+    return triangles

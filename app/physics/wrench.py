@@ -1,0 +1,237 @@
+"""The attainable wrench set, the available control authority index, rotor failures.
+
+The attainable set of eq. 10 in thrust space is the zonotope {A t : 0 <= t <= f_max}
+(A the 6 x N thrust allocation matrix). Its facets lie on hyperplanes spanned by r - 1
+of its generators g_i = f_max,i a_i (r = rank A), so the signed distance from the hover
+wrench G = [0 0 W 0 0 0] to the boundary is exact:
+
+    ACAI = min over facet normals n of  min(h(n) - n.G, h(-n) + n.G),
+    h(n) = sum_i max(0, n . g_i)
+
+(Du, Quan, Yang, Cai, "Controllability analysis for multirotor helicopter rotor
+degradation and failure", J. Guid. Control Dyn. 2015; arXiv 1403.5986). Distances are
+taken in the range of A with its natural units (N and N*m mixed, as there). Positive:
+hover with authority in every direction; zero: on the boundary (e.g. the PNPNPN hexa
+after a failure, although its allocation keeps rank 4); negative: hover impossible.
+A failure that lowers the rank leaves a set without interior: the index is then at
+most 0.
+
+Two spaces are used. ``acai`` is Du's index over [f_z tau_phi tau_theta tau_psi], what
+every multirotor needs to hover and hold attitude (a tilted-rotor vehicle may lean to
+cancel a lateral force); ``acai_6dof`` is the same over the whole wrench, for fully
+actuated layouts hovering level. All failure cases share the candidate normals of the
+intact layout, so single and double failures come from one batch of matrix products.
+"""
+
+from __future__ import annotations
+
+import itertools
+from dataclasses import dataclass
+from functools import lru_cache
+
+import numpy as np
+
+from app.physics.allocation import RANK_TOLERANCE, thrust_allocation_matrix
+from app.physics.geometry import Layout
+from app.physics.polytope import force_polytope
+
+HOVER_MARGIN_TOL = 1e-9
+
+
+THRUST_AND_MOMENTS = (2, 3, 4, 5)
+
+
+@dataclass(frozen=True)
+class FailureCase:
+    """One combination of failed rotors (0-based indices) and what is left."""
+
+    failed_rotors: tuple[int, ...]
+    can_hover: bool  # hover with authority over thrust and the three moments (acai > 0)
+    acai: float  # over [f_z, tau], N and N*m; negative: hover impossible
+    acai_6dof: float | None  # over the whole wrench (fully actuated layouts), else None
+    max_lateral_at_hover_n: float  # horizontal force available in every direction, N
+    rank: int  # rank of the remaining allocation (a rank test alone misses acai = 0)
+
+
+def acai(matrix: np.ndarray, max_thrust_n: np.ndarray, weight_n: float,
+         rows: tuple[int, ...] = THRUST_AND_MOMENTS) -> float:
+    """The available control authority index of ``matrix`` (6 x N) over wrench ``rows``."""
+    upper = np.asarray(max_thrust_n, dtype=float)
+    authority = _Authority(matrix[list(rows)] * upper, ((),))
+    margin = authority.margins(_hover(weight_n)[list(rows)])
+    return float(_snap(margin, HOVER_MARGIN_TOL * max(weight_n, 1.0))[0])
+
+
+def _snap(values: np.ndarray, tol: float) -> np.ndarray:
+    """Round-off around zero (a hover point on the boundary) to exactly 0."""
+    return np.where(np.abs(values) <= tol, 0.0, values)
+
+
+def _hover(weight_n: float) -> np.ndarray:
+    return np.array([0.0, 0.0, weight_n, 0.0, 0.0, 0.0])
+
+
+def failure_cases(
+    layout: Layout,
+    max_thrust_n: np.ndarray | float,
+    torque_per_thrust_m: float,
+    weight_n: float,
+    depth: int = 2,
+) -> list[FailureCase]:
+    """Every single and (depth 2) double rotor failure: hover margin and lateral force."""
+    return analyse(layout, max_thrust_n, torque_per_thrust_m, weight_n, depth)[1:]
+
+
+def analyse(
+    layout: Layout,
+    max_thrust_n: np.ndarray | float,
+    torque_per_thrust_m: float,
+    weight_n: float,
+    depth: int = 2,
+) -> list[FailureCase]:
+    """The intact aircraft (first, failed_rotors ()) and every failure case up to ``depth``.
+
+    The weight-independent part is cached per layout, limits and torque ratio.
+    """
+    n = layout.rotor_count
+    upper = np.broadcast_to(np.asarray(max_thrust_n, dtype=float), (n,))
+    table = _table(layout, tuple(np.round(upper, 12)), round(torque_per_thrust_m, 15), depth)
+    hover = _hover(weight_n)
+    tol = HOVER_MARGIN_TOL * max(weight_n, 1.0)
+    margins = _snap(table.thrust_moments.margins(hover[list(THRUST_AND_MOMENTS)]), tol)
+    margins_6 = (_snap(table.wrench.margins(hover), tol) if table.wrench
+                 else [None] * len(table.cases))
+    lateral = _snap(table.lateral(weight_n), tol)
+    return [
+        FailureCase(
+            failed_rotors=failed, can_hover=bool(m > tol), acai=float(m),
+            acai_6dof=None if m6 is None else float(m6),
+            max_lateral_at_hover_n=float(lat) if lat > 0 else 0.0, rank=rank,
+        )
+        for failed, m, m6, lat, rank in zip(table.cases, margins, margins_6, lateral, table.ranks,
+                                             strict=True)
+    ]
+
+
+@dataclass(frozen=True)
+class _Table:
+    """What the failure analysis of one layout needs apart from the weight (cached)."""
+
+    cases: tuple[tuple[int, ...], ...]
+    ranks: tuple[int, ...]
+    thrust_moments: "_Authority"
+    wrench: "_Authority | None"
+    face_normal_z: np.ndarray  # stacked faces of every case's force polytope
+    face_offset: np.ndarray
+    face_horizontal: np.ndarray
+    face_case: np.ndarray  # which case each face belongs to
+    flat: np.ndarray  # (cases,) polytope without horizontal extent
+    fz_range: np.ndarray  # (cases, 2) for flat polytopes
+
+    def lateral(self, weight_n: float) -> np.ndarray:
+        """Per case: horizontal force available in every direction at fz = weight."""
+        slack = -(self.face_normal_z * weight_n + self.face_offset)
+        out = np.full(len(self.cases), np.inf)
+        sides = self.face_horizontal > 1e-12
+        np.minimum.at(out, self.face_case[sides], slack[sides] / self.face_horizontal[sides])
+        outside = np.zeros(len(self.cases), dtype=bool)
+        np.logical_or.at(outside, self.face_case, slack < -1e-9 * max(weight_n, 1.0))
+        inside_flat = (self.fz_range[:, 0] - 1e-9 <= weight_n) & (weight_n <= self.fz_range[:, 1] + 1e-9)
+        out[self.flat] = np.where(inside_flat[self.flat], 0.0, -1.0)
+        out[outside & ~self.flat] = -1.0
+        return out
+
+
+@lru_cache(maxsize=512)
+def _table(layout: Layout, limits: tuple[float, ...], torque_per_thrust_m: float, depth: int) -> _Table:
+    n = layout.rotor_count
+    upper = np.array(limits)
+    matrix = thrust_allocation_matrix(layout, torque_per_thrust_m)
+    cases = ((),) + tuple(c for k in range(1, depth + 1) for c in itertools.combinations(range(n), k)
+                          if k < n)
+    ranks = tuple(_rank(matrix[:, np.setdiff1d(np.arange(n), c)]) for c in cases)
+    generators = matrix * upper
+    full = _rank(matrix) == 6
+    normal_z, offset, horizontal, owner, flat, fz_range = [], [], [], [], [], []
+    for j, failed in enumerate(cases):
+        polytope = force_polytope(layout, upper, torque_per_thrust_m, failed)
+        eq = polytope.equations
+        normal_z.append(eq[:, 2])
+        offset.append(eq[:, 3])
+        horizontal.append(np.hypot(eq[:, 0], eq[:, 1]))
+        owner.append(np.full(len(eq), j))
+        flat.append(polytope.dimension < 3)
+        fz_range.append((polytope.min_fz_n, polytope.max_fz_n))
+    return _Table(
+        cases=cases, ranks=ranks,
+        thrust_moments=_Authority(generators[list(THRUST_AND_MOMENTS)], cases),
+        wrench=_Authority(generators, cases) if full else None,
+        face_normal_z=np.concatenate(normal_z) if cases else np.zeros(0),
+        face_offset=np.concatenate(offset) if cases else np.zeros(0),
+        face_horizontal=np.concatenate(horizontal) if cases else np.zeros(0),
+        face_case=np.concatenate(owner).astype(int) if cases else np.zeros(0, dtype=int),
+        flat=np.array(flat, dtype=bool), fz_range=np.array(fz_range).reshape(-1, 2),
+    )
+
+
+def _rank(matrix: np.ndarray) -> int:
+    if matrix.size == 0:
+        return 0
+    singular = np.linalg.svd(matrix, compute_uv=False)
+    return int(np.sum(singular > RANK_TOLERANCE * singular.max())) if singular.max() > 0 else 0
+
+
+class _Authority:
+    """The attainable set {G t : 0 <= t <= 1} of generators G (k x N) and, for each case of
+    failed generators, what its ACAI needs apart from the wrench to hold."""
+
+    def __init__(self, generators: np.ndarray, cases: tuple[tuple[int, ...], ...]) -> None:
+        u, singular, _ = np.linalg.svd(generators, full_matrices=False)
+        r = int(np.sum(singular > RANK_TOLERANCE * singular.max())) if singular.max() > 0 else 0
+        self.basis = u[:, :r]
+        coords = self.basis.T @ generators  # (r, N) coordinates in the range
+        self.normals, subsets = _facet_normals(coords, r)
+        dots = self.normals @ coords
+        n = generators.shape[1]
+        alive = np.ones((len(cases), n), dtype=bool)
+        for j, failed in enumerate(cases):
+            alive[j, list(failed)] = False
+        self.valid = alive[:, subsets].all(axis=2) if subsets.size else np.ones((len(cases), len(self.normals)), bool)
+        self.h_up = alive.astype(float) @ np.maximum(dots, 0.0).T  # (cases, K)
+        self.h_down = alive.astype(float) @ np.maximum(-dots, 0.0).T
+        self.lower: dict[int, _Authority | None] = {}
+        for j in range(len(cases)):
+            if not alive[j].any():
+                self.lower[j] = None
+            elif _rank(coords[:, alive[j]]) < r:
+                self.lower[j] = _Authority(generators[:, alive[j]], ((),))
+
+    def margins(self, hover: np.ndarray) -> np.ndarray:
+        point = self.basis.T @ hover
+        scale = max(float(np.linalg.norm(hover)), 1.0)
+        off_range = float(np.linalg.norm(hover - self.basis @ point))
+        offset = self.normals @ point
+        margin = np.where(self.valid, np.minimum(self.h_up - offset, self.h_down + offset), np.inf)
+        out = margin.min(axis=1) if margin.shape[1] else np.zeros(len(margin))
+        if off_range > 1e-9 * scale:
+            out[:] = -off_range
+        for j, lower in self.lower.items():  # rank lost: no interior, at best on the boundary
+            out[j] = -scale if lower is None else min(0.0, float(lower.margins(hover)[0]))
+        return out
+
+
+def _facet_normals(coords: np.ndarray, r: int) -> tuple[np.ndarray, np.ndarray]:
+    """Unit normals of the hyperplanes spanned by r - 1 independent generators."""
+    n = coords.shape[1]
+    if r <= 1:
+        return np.ones((1, 1)), np.zeros((1, 0), dtype=int)
+    subsets = _subsets(n, r - 1)
+    spans = coords.T[subsets]  # (K, r-1, r)
+    _, singular, vt = np.linalg.svd(spans)  # the last right-singular vector is normal to the span
+    independent = singular[:, -1] > RANK_TOLERANCE * singular[:, 0]
+    return vt[independent, -1, :], subsets[independent]
+
+
+@lru_cache(maxsize=64)
+def _subsets(n: int, k: int) -> np.ndarray:
+    return np.array(list(itertools.combinations(range(n), k)), dtype=int).reshape(-1, k)

@@ -21,6 +21,7 @@ from app.physics.errors import DomainError
 from app.physics.evaluate import evaluate
 from app.physics.mass import GRAVITY_M_S2
 from app.physics.tilt import tilt_sweep
+from app.storage.convert import battery_values, setup_values
 
 # Flags of `evaluate`, each a ConfigurationSpec field: (flag, type, help).
 _EVALUATE_FLAGS = (
@@ -110,26 +111,15 @@ def _spec(args: argparse.Namespace, catalogue) -> ConfigurationSpec:
 
 
 def _catalogue_data(catalogue) -> dict:
-    setups = []
-    for s in catalogue.setups.values():
-        m = s.model
-        setups.append({
-            "name": s.name, "motor": s.motor, "esc": s.esc, "propeller": s.propeller,
-            "propeller_diameter_m": s.propeller_diameter_m, "rotor_arm_kg": s.rotor_arm_kg,
-            "characterised": s.characterised,
-            "thrust_omega": list(m.thrust_omega.coefficients) if m else None,
-            "torque_omega": list(m.torque_omega.coefficients) if m else None,
-            "thrust_power": list(m.thrust_power.coefficients) if m else None,
-            "max_thrust_n": m.max_thrust_n if m else None,
-            "min_thrust_n": m.min_thrust_n if m else None,
-            "omega_max_rad_s": m.omega_max_rad_s if m else None,
-            "sources": dict(s.sources),
-        })
+    setups = [{
+        **setup_values(s),
+        "characterised": s.characterised,
+        "omega_max_rad_s": s.model.omega_max_rad_s if s.model else None,
+    } for s in catalogue.setups.values()]
     batteries = [{
-        "name": b.name, "cells": b.cells, "capacity_ah": b.capacity_ah, "c_rate": b.c_rate,
-        "mass_kg": b.mass_kg, "nominal_voltage_v": b.nominal_voltage_v,
-        "energy_wh": b.energy_wh, "max_current_a": b.max_current_a,
-        "specific_energy_wh_per_kg": b.specific_energy_wh_per_kg, "sources": dict(b.sources),
+        **battery_values(b),
+        "nominal_voltage_v": b.nominal_voltage_v, "energy_wh": b.energy_wh,
+        "max_current_a": b.max_current_a, "specific_energy_wh_per_kg": b.specific_energy_wh_per_kg,
     } for b in catalogue.batteries.values()]
     mods = catalogue.modules
     modules = {k: {"value": getattr(mods, k), "source": mods.sources.get(k, "")}

@@ -88,9 +88,9 @@ def _setup(record: dict) -> EPUSetup:
 
 def _battery(record: dict) -> Battery:
     s = _Sourced(record, record["name"])
-    s.get("manufacturer", None)
     return Battery(
         name=record["name"],
+        manufacturer=s.get("manufacturer", ""),
         cells=int(s.get("cells")),
         capacity_ah=float(s.get("capacity_ah")),
         c_rate=float(s.get("c_rate")),

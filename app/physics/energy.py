@@ -34,6 +34,7 @@ class Battery:
     capacity_ah: float
     c_rate: float
     mass_kg: float
+    manufacturer: str = ""
     sources: Mapping[str, str] = field(default_factory=dict, compare=False, hash=False)
 
     def __post_init__(self) -> None:

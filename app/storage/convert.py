@@ -85,6 +85,7 @@ def setup_from_row(row) -> EPUSetup:
 def battery_from_values(values: dict) -> Battery:
     return Battery(
         name=values["name"],
+        manufacturer=values.get("manufacturer") or "",
         cells=values["cells"],
         capacity_ah=values["capacity_ah"],
         c_rate=values["c_rate"],
@@ -93,10 +94,10 @@ def battery_from_values(values: dict) -> Battery:
     )
 
 
-def battery_values(battery: Battery, manufacturer: str = "") -> dict:
+def battery_values(battery: Battery) -> dict:
     return {
         "name": battery.name,
-        "manufacturer": manufacturer,
+        "manufacturer": battery.manufacturer,
         "cells": battery.cells,
         "capacity_ah": battery.capacity_ah,
         "c_rate": battery.c_rate,
@@ -108,7 +109,7 @@ def battery_values(battery: Battery, manufacturer: str = "") -> dict:
 def battery_from_row(row) -> Battery:
     """From a BatteryRow or a Core row of the batteries table."""
     return battery_from_values({k: getattr(row, k) for k in (
-        "name", "cells", "capacity_ah", "c_rate", "mass_kg", "sources")})
+        "name", "manufacturer", "cells", "capacity_ah", "c_rate", "mass_kg", "sources")})
 
 
 def modules_from_rows(rows: list) -> ModuleMasses:

@@ -44,8 +44,7 @@ def seed(session: Session, catalogue: Catalogue) -> list[str]:
     for setup in catalogue.setups.values():
         insert("epu_setup", setup.name, EPUSetupRow, setup_values(setup))
     for battery in catalogue.batteries.values():
-        manufacturer = battery.name.split(" ")[0] if battery.name.startswith("Maxamps") else "Gens Ace"
-        insert("battery", battery.name, BatteryRow, battery_values(battery, manufacturer))
+        insert("battery", battery.name, BatteryRow, battery_values(battery))
     modules = catalogue.modules
     for key in PLATFORM_KEYS:
         insert("module", key, ModulePartRow,

@@ -4,8 +4,9 @@ from __future__ import annotations
 
 from typing import Annotated
 
-from fastapi import APIRouter, Query, Response
+from fastapi import APIRouter, Query
 
+from app.api.crud import Resource
 from app.api.deps import SessionDep, Writer
 from app.api.paging import PagingDep, RowId
 from app.api.schemas.catalogue import BatteryCreate, BatteryRead, BatteryUpdate
@@ -13,19 +14,8 @@ from app.api.schemas.common import PROBLEMS, PageOut
 from app.storage import repository as repo
 from app.storage.convert import battery_from_values, battery_values
 from app.storage.models import BatteryRow, ConfigurationRow
-from app.storage.usage import users_of
 
 router = APIRouter(prefix="/batteries", tags=["catalogue"], responses=PROBLEMS)
-
-FILTERS = {
-    "q": repo.Filter("name", "contains"),
-    "manufacturer": repo.Filter("manufacturer", "contains"),
-    "origin": repo.Filter("origin"),
-    "cells": repo.Filter("cells"),
-    "capacity_ah_min": repo.Filter("capacity_ah", "min"),
-    "capacity_ah_max": repo.Filter("capacity_ah", "max"),
-}
-SORTABLE = ("name", "manufacturer", "capacity_ah", "c_rate", "mass_kg", "created_at")
 COLUMNS = ("name", "manufacturer", "cells", "capacity_ah", "c_rate", "mass_kg", "sources")
 
 
@@ -41,8 +31,20 @@ def read(row: BatteryRow) -> BatteryRead:
     )
 
 
-def validated(values: dict) -> dict:
-    return battery_values(battery_from_values(values), values.get("manufacturer", ""))
+BATTERIES = Resource(
+    model=BatteryRow, kind="battery", columns=COLUMNS, read=read,
+    validated=lambda values: battery_values(battery_from_values(values)),
+    used_by=ConfigurationRow.battery_id,
+    sortable=("name", "manufacturer", "capacity_ah", "c_rate", "mass_kg", "created_at"),
+    filters={
+        "q": repo.Filter("name", "contains"),
+        "manufacturer": repo.Filter("manufacturer", "contains"),
+        "origin": repo.Filter("origin"),
+        "cells": repo.Filter("cells"),
+        "capacity_ah_min": repo.Filter("capacity_ah", "min"),
+        "capacity_ah_max": repo.Filter("capacity_ah", "max"),
+    },
+)
 
 
 @router.get("", response_model=PageOut[BatteryRead], summary="List batteries")
@@ -56,39 +58,28 @@ def list_batteries(
     capacity_ah_min: float | None = None,
     capacity_ah_max: float | None = None,
 ):
-    values = {"q": q, "manufacturer": manufacturer, "origin": origin, "cells": cells,
-              "capacity_ah_min": capacity_ah_min, "capacity_ah_max": capacity_ah_max}
-    page = repo.list_rows(session, BatteryRow, filters=FILTERS, sortable=SORTABLE, values=values,
-                          sort=paging.sort, page=paging.page, per_page=paging.per_page)
-    return PageOut(items=[read(r) for r in page.rows], total=page.total, page=page.page,
-                   per_page=page.per_page)
+    return BATTERIES.page(session, paging, {
+        "q": q, "manufacturer": manufacturer, "origin": origin, "cells": cells,
+        "capacity_ah_min": capacity_ah_min, "capacity_ah_max": capacity_ah_max})
 
 
 @router.post("", status_code=201, response_model=BatteryRead, dependencies=[Writer],
              summary="Add a battery")
 def create_battery(body: BatteryCreate, session: SessionDep):
-    row = repo.create_row(session, BatteryRow, {**validated(body.model_dump()), "origin": "user"})
-    return read(row)
+    return BATTERIES.create(session, body)
 
 
 @router.get("/{battery_id}", response_model=BatteryRead, summary="One battery")
 def get_battery(battery_id: RowId, session: SessionDep):
-    return read(repo.get_row(session, BatteryRow, battery_id, "battery"))
+    return BATTERIES.get(session, battery_id)
 
 
 @router.patch("/{battery_id}", response_model=BatteryRead, dependencies=[Writer],
               summary="Change a battery (optimistic: send the version you read)")
 def update_battery(battery_id: RowId, body: BatteryUpdate, session: SessionDep):
-    row = repo.get_row(session, BatteryRow, battery_id, "battery")
-    changes = body.model_dump(exclude_unset=True, exclude={"version"})
-    merged = {c: getattr(row, c) for c in COLUMNS} | changes
-    repo.update_row(session, row, validated(merged), body.version)
-    return read(row)
+    return BATTERIES.update(session, battery_id, body)
 
 
 @router.delete("/{battery_id}", status_code=204, dependencies=[Writer], summary="Remove a battery")
 def delete_battery(battery_id: RowId, session: SessionDep):
-    row = repo.get_row(session, BatteryRow, battery_id, "battery")
-    repo.delete_row(session, row, users_of(session, ConfigurationRow.battery_id, row.id,
-                                           f"battery {row.name!r}"))
-    return Response(status_code=204)
+    return BATTERIES.delete(session, battery_id)

@@ -11,7 +11,7 @@ from fastapi.middleware.cors import CORSMiddleware
 from app import __version__
 from app.api import problems
 from app.api.guards import BodySizeLimit
-from app.api.routes import batteries, configurations, epu_setups, evaluate, health
+from app.api.routes import batteries, configurations, epu_setups, evaluate, health, models
 from app.catalogue.loader import load_catalogue
 from app.config import Settings
 from app.storage import migrate
@@ -49,7 +49,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     app.state.engine = engine
     app.state.sessions = session_factory(engine)
     problems.install(app)
-    for module in (health, epu_setups, batteries, configurations, evaluate):
+    for module in (health, epu_setups, batteries, configurations, evaluate, models):
         app.include_router(module.router, prefix=API_PREFIX)
     if settings.cors_origins:
         app.add_middleware(CORSMiddleware, allow_origins=list(settings.cors_origins),

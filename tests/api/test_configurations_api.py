@@ -106,3 +106,19 @@ def test_delete_configuration(client):
     config = client.post(f"{API}/configurations", json=SPRAYER).json()
     assert client.delete(f"{API}/configurations/{config['id']}").status_code == 204
     assert client.get(f"{API}/configurations/{config['id']}/evaluation").status_code == 404
+
+
+@pytest.mark.parametrize("file_type, media", [("glb", "model/gltf-binary"), ("stl", "model/stl"),
+                                              ("obj", "model/obj")])
+def test_model_downloads(client, file_type, media):
+    import io
+
+    import trimesh
+
+    config = client.post(f"{API}/configurations", json=SPRAYER).json()
+    response = client.get(f"{API}/configurations/{config['id']}/model.{file_type}")
+    assert response.status_code == 200 and response.headers["content-type"] == media
+    loaded = trimesh.load(io.BytesIO(response.content), file_type=file_type)
+    assert (len(loaded.geometry) if hasattr(loaded, "geometry") else len(loaded.faces)) > 6
+    assert client.get(f"{API}/configurations/{config['id']}/model.dxf").status_code == 422
+    assert client.get(f"{API}/configurations/999999/model.glb").status_code == 404

@@ -81,6 +81,7 @@ def _parser() -> argparse.ArgumentParser:
     serve.add_argument("--database-url", help="SQLAlchemy URL (default: SQLite in the user data dir)")
     serve.add_argument("--log-level", default="info")
     serve.add_argument("--workers", type=int, default=1, help="server processes (default 1)")
+    serve.add_argument("--no-scene", action="store_true", help="do not start the 3-D scene at /viser/")
 
     db = commands.add_parser("db", help="database migrations")
     db.add_argument("action", choices=("upgrade", "downgrade", "current"))
@@ -141,7 +142,7 @@ def _serve(args: argparse.Namespace) -> None:
     from app.config import Settings
     from app.main import create_app
 
-    settings = Settings.from_env(database_url=args.database_url)
+    settings = Settings.from_env(database_url=args.database_url, scene=not args.no_scene)
     if not _is_loopback(args.host) and not settings.api_token:
         raise CliError(
             f"host: refusing to listen on {args.host} without HEAVYLIFT_API_TOKEN set "
@@ -149,6 +150,7 @@ def _serve(args: argparse.Namespace) -> None:
         )
     if args.workers > 1:  # each worker process builds its app from the environment
         os.environ["HEAVYLIFT_DATABASE_URL"] = settings.database_url
+        os.environ["HEAVYLIFT_SCENE"] = "1" if settings.scene else "0"
         uvicorn.run("app.main:create_app", factory=True, workers=args.workers, host=args.host,
                     port=args.port, log_level=args.log_level)
     else:

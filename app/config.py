@@ -24,7 +24,8 @@ class Settings:
     database_url: SQLAlchemy URL (SQLite file by default, postgresql+psycopg://... for
     PostgreSQL); api_token: when set, writes need ``Authorization: Bearer <token>``;
     cors_origins: origins allowed by CORS (none by default); max_body_bytes: request
-    bodies above this are refused with 413; data_dir: the seed catalogue (None: data/).
+    bodies above this are refused with 413; data_dir: the seed catalogue (None: data/);
+    scene: run the viser 3-D scene behind /viser/ (``heavylift serve`` turns it on).
     """
 
     database_url: str = field(default_factory=default_database_url)
@@ -32,6 +33,7 @@ class Settings:
     cors_origins: tuple[str, ...] = ()
     max_body_bytes: int = DEFAULT_MAX_BODY_BYTES
     data_dir: Path | None = None
+    scene: bool = False
 
     @classmethod
     def from_env(cls, environ: dict[str, str] | None = None, **overrides) -> "Settings":
@@ -47,6 +49,8 @@ class Settings:
             )
         if env.get("HEAVYLIFT_MAX_BODY_BYTES"):
             values["max_body_bytes"] = int(env["HEAVYLIFT_MAX_BODY_BYTES"])
+        if env.get("HEAVYLIFT_SCENE"):
+            values["scene"] = env["HEAVYLIFT_SCENE"].lower() in ("1", "true", "yes")
         if env.get("HEAVYLIFT_DATA_DIR"):
             values["data_dir"] = Path(env["HEAVYLIFT_DATA_DIR"])
         values.update({k: v for k, v in overrides.items() if v is not None})

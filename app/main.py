@@ -11,9 +11,10 @@ from fastapi.middleware.cors import CORSMiddleware
 from app import __version__
 from app.api import problems
 from app.api.guards import BodySizeLimit
-from app.api.routes import batteries, configurations, epu_setups, evaluate, health, models
+from app.api.routes import batteries, configurations, epu_setups, evaluate, health, models, scene
 from app.catalogue.loader import load_catalogue
 from app.config import Settings
+from app.scene_wiring import start_scene
 from app.storage import migrate
 from app.storage.database import make_engine, session_factory
 from app.storage.seed import seed_safely
@@ -40,7 +41,10 @@ def create_app(settings: Settings | None = None) -> FastAPI:
         added = seed_safely(app.state.sessions, load_catalogue(settings.data_dir))
         if added:
             log.info("seeded %d catalogue entries", len(added))
+        app.state.scene = start_scene(app.state.sessions) if settings.scene else None
         yield
+        if app.state.scene is not None:
+            app.state.scene.stop()
         engine.dispose()
 
     app = FastAPI(title="heavylift", version=__version__, description=DESCRIPTION,
@@ -48,9 +52,11 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     app.state.settings = settings
     app.state.engine = engine
     app.state.sessions = session_factory(engine)
+    app.state.scene = None
     problems.install(app)
     for module in (health, epu_setups, batteries, configurations, evaluate, models):
         app.include_router(module.router, prefix=API_PREFIX)
+    app.include_router(scene.router)
     if settings.cors_origins:
         app.add_middleware(CORSMiddleware, allow_origins=list(settings.cors_origins),
                            allow_methods=["*"], allow_headers=["*"])

@@ -7,7 +7,7 @@ from functools import cached_property
 from sqlalchemy import func, select
 from sqlalchemy.orm import Session
 
-from app.catalogue.spec import ConfigurationSpec
+from app.catalogue.spec import ConfigurationSpec, build_configuration
 from app.physics.energy import Battery
 from app.physics.errors import UnknownNameError
 from app.physics.mass import ModuleMasses
@@ -77,3 +77,13 @@ def spec_from_row(row: ConfigurationRow) -> ConfigurationSpec:
     values = {name: getattr(row, name) for name in SPEC_COLUMNS}
     values.update(setup=row.setup_id, battery=row.battery_id)
     return ConfigurationSpec.from_mapping(values)
+
+
+def configuration_row_values(values: dict, catalogue: DatabaseCatalogue) -> dict:
+    """Row values for spec-shaped values, after the physics accepted the configuration."""
+    spec = ConfigurationSpec.from_mapping({k: v for k, v in values.items() if k != "notes"})
+    build_configuration(spec, catalogue)
+    row = {name: getattr(spec, name) for name in SPEC_COLUMNS}
+    row["rotors"] = list(spec.rotors) if spec.rotors else None
+    row.update(setup_id=catalogue.setup_row(spec.setup).id, battery_id=catalogue.battery_row(spec.battery).id)
+    return row

@@ -17,7 +17,7 @@ from sqlalchemy.orm import Session
 from app.catalogue.loader import Catalogue
 from app.catalogue.spec import ConfigurationSpec, build_configuration
 from app.physics.errors import UnknownNameError
-from app.storage.catalogue_db import SPEC_COLUMNS, DatabaseCatalogue
+from app.storage.catalogue_db import DatabaseCatalogue, configuration_row_values
 from app.storage.convert import PLATFORM_KEYS, battery_values, setup_values
 from app.storage.models import BatteryRow, ConfigurationRow, EPUSetupRow, ModulePartRow, SeededEntryRow
 
@@ -68,20 +68,11 @@ def seed(session: Session, catalogue: Catalogue) -> list[str]:
 
 def _configuration_values(spec: ConfigurationSpec, stored: DatabaseCatalogue) -> dict | None:
     try:
-        setup_id = stored.setup_row(spec.setup).id
-        battery_id = stored.battery_row(spec.battery).id
+        stored.setup_row(spec.setup)
+        stored.battery_row(spec.battery)
     except UnknownNameError:
         return None
-    values = configuration_values(spec)
-    values.update(setup_id=setup_id, battery_id=battery_id)
-    return values
-
-
-def configuration_values(spec: ConfigurationSpec) -> dict:
-    """Row values of a spec, without the setup and battery references."""
-    return {name: getattr(spec, name) for name in SPEC_COLUMNS} | {
-        "rotors": list(spec.rotors) if spec.rotors else None
-    }
+    return configuration_row_values({n: getattr(spec, n) for n in ConfigurationSpec.field_names()}, stored)
 
 
 def seed_safely(session_factory, catalogue: Catalogue) -> list[str]:

@@ -11,12 +11,11 @@ from app.api.paging import PagingDep, RefId, RowId
 from app.api.responses import DataJSONResponse
 from app.api.schemas.common import PROBLEMS, PageOut
 from app.api.schemas.configurations import ConfigurationCreate, ConfigurationRead, ConfigurationUpdate
-from app.catalogue.spec import ConfigurationSpec, build_configuration
+from app.catalogue.spec import build_configuration
 from app.physics.evaluate import Evaluation, evaluate
 from app.storage import repository as repo
-from app.storage.catalogue_db import SPEC_COLUMNS, DatabaseCatalogue, spec_from_row
+from app.storage.catalogue_db import SPEC_COLUMNS, configuration_row_values, spec_from_row
 from app.storage.models import ConfigurationRow
-from app.storage.seed import configuration_values
 
 router = APIRouter(prefix="/configurations", tags=["configurations"], responses=PROBLEMS)
 
@@ -40,17 +39,6 @@ def read(row: ConfigurationRow) -> ConfigurationRead:
         battery_id=row.battery_id, created_at=row.created_at, updated_at=row.updated_at,
         **{c: getattr(row, c) for c in SPEC_COLUMNS},
     )
-
-
-def validated(values: dict, catalogue: DatabaseCatalogue) -> dict:
-    """Row values for spec-shaped values, after the physics accepted the configuration."""
-    spec = ConfigurationSpec.from_mapping(
-        {k: v for k, v in values.items() if k not in ("notes",)})
-    build_configuration(spec, catalogue)
-    row = configuration_values(spec)
-    row.update(setup_id=catalogue.setup_row(spec.setup).id,
-               battery_id=catalogue.battery_row(spec.battery).id)
-    return row
 
 
 @router.get("", response_model=PageOut[ConfigurationRead], summary="List configurations")
@@ -77,7 +65,7 @@ def list_configurations(
 @router.post("", status_code=201, response_model=ConfigurationRead, dependencies=[Writer],
              summary="Store a configuration")
 def create_configuration(body: ConfigurationCreate, session: SessionDep, catalogue: CatalogueDep):
-    values = validated(body.spec_values(), catalogue)
+    values = configuration_row_values(body.spec_values(), catalogue)
     row = repo.create_row(session, ConfigurationRow, {**values, "notes": body.notes, "origin": "user"})
     session.refresh(row)
     return read(row)
@@ -96,7 +84,7 @@ def update_configuration(configuration_id: RowId, body: ConfigurationUpdate, ses
     current = {c: getattr(row, c) for c in SPEC_COLUMNS} | {"setup": row.setup_id,
                                                             "battery": row.battery_id}
     changes = body.model_dump(exclude_unset=True, exclude={"version", "notes"})
-    values = validated(current | changes, catalogue)
+    values = configuration_row_values(current | changes, catalogue)
     if body.notes is not None:
         values["notes"] = body.notes
     repo.update_row(session, row, values, body.version)

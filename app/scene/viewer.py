@@ -1,0 +1,211 @@
+"""The live 3-D scene: a viser server on loopback, one scene per browser tab.
+
+Each tab that connects gets its own scene and panel (viser client handles). The tab's
+configuration comes from the websocket path the API relay opens (``/?configuration=ID``);
+the panel changes topology, setup, battery, count, tilt and payload live, re-evaluates
+(the sizing core, then the envelope from its per-layout cache) and redraws.
+
+The scene reads domain objects only: the API hands it a ``Catalogue`` of names and two
+callbacks, ``load(id) -> (ConfigurationSpec, name)`` and ``save(spec) -> id``.
+"""
+
+from __future__ import annotations
+
+import logging
+import socket
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, replace
+from urllib.parse import parse_qs, urlparse
+
+import numpy as np
+import viser
+
+from app.catalogue.spec import ConfigurationSpec
+from app.physics.configuration import Configuration
+from app.physics.errors import DomainError
+from app.physics.evaluate import Evaluation, evaluate
+from app.physics.geometry import TOPOLOGIES
+from app.physics.polytope import force_polytope
+from app.scene import parts as P
+from app.scene.assembly import Part, assemble
+from app.scene.layers import polytope_mesh, thrust_arrows
+
+log = logging.getLogger(__name__)
+POLYTOPE_METRES_PER_NEWTON = 1e-3
+
+
+@dataclass(frozen=True)
+class SceneCatalogue:
+    """What the panel offers and how a spec becomes a Configuration (resolved by the API)."""
+
+    setups: list[str]
+    batteries: list[str]
+    build: Callable[[ConfigurationSpec], Configuration]
+    load: Callable[[int], tuple[ConfigurationSpec, str] | None]
+    save: Callable[[ConfigurationSpec], int]
+
+
+def free_port() -> int:
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+class SceneHub:
+    """Owns the viser server; builds a scene for every client that connects."""
+
+    def __init__(self, catalogue: SceneCatalogue, port: int | None = None) -> None:
+        self.catalogue = catalogue
+        self.port = port or free_port()
+        self.server = viser.ViserServer(host="127.0.0.1", port=self.port, verbose=False)
+        self.server.gui.configure_theme(control_layout="fixed", show_logo=False)
+        self.server.on_client_connect(self._connected)
+        self.update_ms: list[float] = []  # time from a panel change to a redrawn scene
+
+    def stop(self) -> None:
+        self.server.stop()
+
+    def _configuration_id(self, client: viser.ClientHandle) -> int | None:
+        """The id the relay put in the upstream websocket path (viser keeps the request)."""
+        connection = self.server._websock_server._live_connections.get(client.client_id)
+        query = parse_qs(urlparse(getattr(getattr(connection, "request", None), "path", "") or "").query)
+        value = query.get("configuration", [None])[0]
+        return int(value) if value and value.isdigit() else None
+
+    def _connected(self, client: viser.ClientHandle) -> None:
+        configuration_id = self._configuration_id(client)
+        loaded = self.catalogue.load(configuration_id) if configuration_id else None
+        spec, name = loaded if loaded else (ConfigurationSpec(topology="X6", setup="Setup 4",
+                                                              battery="Maxamps 22Ah", battery_count=2,
+                                                              payload_kg=15), "new configuration")
+        ClientScene(self, client, spec, name)
+
+
+class ClientScene:
+    """One tab: its panel, its aircraft, its layers."""
+
+    def __init__(self, hub: SceneHub, client: viser.ClientHandle, spec: ConfigurationSpec, name: str):
+        self.hub, self.client, self.spec, self.name = hub, client, spec, name
+        self.nodes: dict[str, tuple[int, object]] = {}  # path -> (content key, scene handle)
+        gui = client.gui
+        self.title = gui.add_markdown(f"**{name}**")
+        self.topology = gui.add_dropdown("Topology", tuple(TOPOLOGIES), initial_value=spec.topology
+                                         if spec.topology in TOPOLOGIES else "X6")
+        self.setup = gui.add_dropdown("EPU setup", tuple(hub.catalogue.setups), initial_value=str(spec.setup)
+                                      if str(spec.setup) in hub.catalogue.setups else hub.catalogue.setups[0])
+        self.battery = gui.add_dropdown("Battery", tuple(hub.catalogue.batteries),
+                                        initial_value=str(spec.battery) if str(spec.battery) in
+                                        hub.catalogue.batteries else hub.catalogue.batteries[0])
+        self.count = gui.add_slider("Batteries", 1, 8, 1, int(spec.battery_count))
+        self.tilt = gui.add_slider("Tilt (PT) °", 0.0, 45.0, 1.0, float(spec.tilt_deg or 20.0))
+        self.payload = gui.add_slider("Payload kg", 0.0, 60.0, 0.5, float(spec.payload_kg))
+        self.metrics = gui.add_markdown("")
+        self.show_thrust = gui.add_checkbox("Thrust at hover", True)
+        self.show_polytope = gui.add_checkbox("Force polytope", False)
+        self.failed = gui.add_dropdown("Failed rotor", ("none",), initial_value="none")
+        self.save_name = gui.add_text("Save as", f"{name} (copy)")
+        self.save = gui.add_button("Save as new configuration")
+        for handle in (self.topology, self.setup, self.battery, self.count, self.tilt, self.payload,
+                       self.show_thrust, self.show_polytope, self.failed):
+            handle.on_update(lambda _event: self.refresh())
+        self.save.on_click(lambda _event: self._save())
+        self.refresh()
+
+    def current_spec(self) -> ConfigurationSpec:
+        tilted = TOPOLOGIES[self.topology.value].tilted
+        return replace(self.spec, topology=self.topology.value, setup=self.setup.value,
+                       battery=self.battery.value, battery_count=int(self.count.value),
+                       tilt_deg=float(self.tilt.value) if tilted else None,
+                       payload_kg=float(self.payload.value), rotors=None, batteries=None)
+
+    def refresh(self) -> None:
+        start = time.perf_counter()
+        try:
+            configuration = self.hub.catalogue.build(self.current_spec())
+            evaluation = evaluate(configuration)
+        except DomainError as error:
+            self.metrics.content = f"**Cannot evaluate:** {error}"
+            return
+        self.metrics.content = metrics_markdown(evaluation)
+        rotors = ("none",) + tuple(str(i + 1) for i in range(configuration.layout.rotor_count))
+        if tuple(self.failed.options) != rotors:
+            self.failed.options = rotors
+        evaluated = time.perf_counter()
+        self.draw(configuration, evaluation)
+        done = time.perf_counter()
+        self.hub.update_ms.append(1000 * (done - start))
+        log.debug("scene refresh: evaluate %.1f ms, draw %.1f ms", 1000 * (evaluated - start),
+                  1000 * (done - evaluated))
+
+    def draw(self, configuration: Configuration, evaluation: Evaluation) -> None:
+        """Send only the parts whose mesh or colour changed (a payload change redraws the
+        tank and the thrust arrows, not the airframe)."""
+        parts: list[Part] = assemble(configuration)
+        failed = None if self.failed.value == "none" else int(self.failed.value) - 1
+        if self.show_thrust.value:
+            parts += thrust_arrows(evaluation)
+        if self.show_polytope.value:
+            layer = self._polytope(configuration, evaluation, failed)
+            if layer is not None:
+                parts.append(layer)
+        wanted = {}
+        for part in parts:
+            colour = P.COLOURS["failed"] if failed is not None and part.path.startswith(
+                f"/aircraft/arm_{failed}/") else part.colour
+            key = hash((part.mesh.vertices.tobytes(), part.mesh.faces.tobytes(), colour))
+            wanted[part.path] = (key, part, colour)
+        for path in list(self.nodes):
+            if path not in wanted or wanted[path][0] != self.nodes[path][0]:
+                self.nodes.pop(path)[1].remove()
+        for path, (key, part, colour) in wanted.items():
+            if path not in self.nodes:
+                self.nodes[path] = (key, self._add(part, colour))
+
+    def _polytope(self, configuration, evaluation, failed):
+        if failed is None:
+            return polytope_mesh(evaluation, POLYTOPE_METRES_PER_NEWTON)
+        limits = np.array(evaluation.polytope.rotor_max_thrust_n)
+        remaining = force_polytope(configuration.layout, limits,
+                                   configuration.setup.model.torque_per_thrust_m, (failed,))
+        if remaining.dimension < 3:
+            return None
+        import trimesh
+
+        mesh = trimesh.Trimesh(remaining.vertices * POLYTOPE_METRES_PER_NEWTON, remaining.triangles,
+                               process=False)
+        return Part("/layers/polytope", mesh, P.COLOURS["polytope"])
+
+    def _add(self, part: Part, colour: tuple[int, int, int, int]):
+        return self.client.scene.add_mesh_simple(
+            part.path, vertices=np.asarray(part.mesh.vertices, dtype=np.float32),
+            faces=np.asarray(part.mesh.faces, dtype=np.uint32), color=colour[:3],
+            opacity=colour[3] / 255 if colour[3] < 255 else None, flat_shading=False)
+
+    def _save(self) -> None:
+        try:
+            new_id = self.hub.catalogue.save(replace(self.current_spec(), name=self.save_name.value))
+        except (DomainError, Exception) as error:  # the API layer reports conflicts here too
+            self.metrics.content += f"\n\n**Not saved:** {error}"
+            return
+        self.title.content = f"**{self.save_name.value}** (saved as configuration {new_id})"
+
+
+def metrics_markdown(e: Evaluation) -> str:
+    """The panel's numbers."""
+    verdict = "feasible" if e.feasible else "not feasible: " + "; ".join(e.reasons)
+
+    def num(value, digits=1):
+        return "-" if value is None or value != value else f"{value:.{digits}f}"
+
+    return "\n".join([
+        f"| | |\n|---|---|",
+        f"| take-off mass | {num(e.mass.total_kg)} kg |",
+        f"| payload capacity | {num(e.mass.payload_capacity_kg)} kg |",
+        f"| hover power | {num(e.hover.power_w, 0)} W |",
+        f"| endurance | {num(e.energy.endurance_min)} min |",
+        f"| capacity ratio | {num(e.energy.capacity_ratio_ah_per_kw, 2)} Ah/kW |",
+        f"| allocation | rank {e.allocation.rank} |",
+        "",
+        f"**{verdict}**",
+    ])

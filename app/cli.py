@@ -10,11 +10,11 @@ from __future__ import annotations
 import argparse
 import json
 import os
-from dataclasses import asdict
+from dataclasses import asdict, replace
 import sys
 from pathlib import Path
 
-from app import __version__, cli_render
+from app import __version__, cli_exports, cli_render
 from app.catalogue import ConfigurationSpec, build_configuration, load_catalogue
 from app.catalogue.reproduce import reproduce_prototype, reproduce_table7
 from app.physics.errors import DomainError
@@ -47,6 +47,14 @@ class CliError(Exception):
     """A usage problem reported like a DomainError."""
 
 
+def add_configuration_arguments(parser: argparse.ArgumentParser) -> None:
+    """A configuration by JSON file, preset and flags (read back by :func:`_spec`)."""
+    parser.add_argument("file", nargs="?", help="JSON file with configuration fields (flags override)")
+    parser.add_argument("--preset", help="start from a named configuration of the catalogue")
+    for name, kind, flag_help in _EVALUATE_FLAGS:
+        parser.add_argument("--" + name.replace("_", "-"), dest=name, type=kind, help=flag_help)
+
+
 def _parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="heavylift",
@@ -59,14 +67,18 @@ def _parser() -> argparse.ArgumentParser:
                           ("polytope", "the zero-moment force polytope (and a tilt sweep)"),
                           ("failures", "single and double rotor failures: hover margin left")):
         sub = commands.add_parser(command, help=text)
-        sub.add_argument("file", nargs="?", help="JSON file with configuration fields (flags override)")
-        sub.add_argument("--preset", help="start from a named configuration of the catalogue")
-        for name, kind, flag_help in _EVALUATE_FLAGS:
-            sub.add_argument("--" + name.replace("_", "-"), dest=name, type=kind, help=flag_help)
+        add_configuration_arguments(sub)
         sub.add_argument("--json", action="store_true", help="print JSON")
         if command == "polytope":
             sub.add_argument("--tilt-sweep", action="store_true",
                              help="PTX6/PTX8: hover power, forces and authority at 10-40 deg tilt")
+
+    sim = commands.add_parser("simulate", help="fly a mission in the 6-DOF simulator")
+    sim.add_argument("file", nargs="?", help='JSON {"configuration": {...} | "preset name", '
+                     '"mission": {...}, "options": {...}} (or use --preset)')
+    sim.add_argument("--preset", help="mission preset: paper-spraying-x6, paper-spraying-ptx6")
+    sim.add_argument("--controller", choices=("pid", "lqr"), help="override the controller")
+    sim.add_argument("--json", action="store_true", help="print the summary as JSON")
 
     cat = commands.add_parser("catalogue", help="list EPU setups, batteries, modules")
     cat.add_argument("--json", action="store_true", help="everything, with sources, as JSON")
@@ -87,7 +99,21 @@ def _parser() -> argparse.ArgumentParser:
     db.add_argument("action", choices=("upgrade", "downgrade", "current"))
     db.add_argument("revision", nargs="?", help="target revision (upgrade: head, downgrade: -1)")
     db.add_argument("--database-url")
+    cli_exports.add_commands(commands)
     return parser
+
+
+def _read_json(name: str) -> dict:
+    path = Path(name)
+    try:
+        loaded = json.loads(path.read_text(encoding="utf-8"))
+    except FileNotFoundError:
+        raise CliError(f"file: {path} does not exist") from None
+    except json.JSONDecodeError as error:
+        raise CliError(f"file: {path} is not valid JSON ({error})") from None
+    if not isinstance(loaded, dict):
+        raise CliError(f"file: {path} must hold one JSON object")
+    return loaded
 
 
 def _spec(args: argparse.Namespace, catalogue) -> ConfigurationSpec:
@@ -95,20 +121,36 @@ def _spec(args: argparse.Namespace, catalogue) -> ConfigurationSpec:
     if args.preset:
         values.update(catalogue.preset(args.preset))
     if args.file:
-        path = Path(args.file)
-        try:
-            loaded = json.loads(path.read_text(encoding="utf-8"))
-        except FileNotFoundError:
-            raise CliError(f"file: {path} does not exist") from None
-        except json.JSONDecodeError as error:
-            raise CliError(f"file: {path} is not valid JSON ({error})") from None
-        if not isinstance(loaded, dict):
-            raise CliError(f"file: {path} must hold one JSON object")
-        values.update(loaded)
+        values.update(_read_json(args.file))
     for name, _, _ in _EVALUATE_FLAGS:
         if getattr(args, name) is not None:
             values[name] = getattr(args, name)
     return ConfigurationSpec.from_mapping(values)
+
+
+def _simulate(args: argparse.Namespace, catalogue) -> dict:
+    """A mission file ({configuration, mission, options}) and/or a preset, flown."""
+    from app.missions import mission_and_options
+    from app.physics.control import ControllerSpec
+    from app.physics.mission import mission_preset, simulate
+
+    request = _read_json(args.file) if args.file else {}
+    if args.preset:
+        request["preset"] = args.preset
+    configuration = request.pop("configuration", None)
+    if configuration is None:
+        if not request.get("preset"):
+            raise CliError("configuration: give a mission file with a configuration, or --preset")
+        configuration = mission_preset(request["preset"]).configuration
+    values = catalogue.preset(configuration) if isinstance(configuration, str) else configuration
+    name = configuration if isinstance(configuration, str) else values.get("name", "")
+    mission, options = mission_and_options(request, name)
+    if args.controller:
+        options = replace(options, controller=ControllerSpec(args.controller))
+    built = build_configuration(ConfigurationSpec.from_mapping(values), catalogue)
+    result = simulate(built, mission, options)
+    return {"configuration": name or built.layout.topology, "mission": mission.name,
+            "summary": result.summary}
 
 
 def _catalogue_data(catalogue) -> dict:
@@ -191,6 +233,8 @@ def main(argv: list[str] | None = None) -> int:
             _db(args)
             return 0
         catalogue = load_catalogue()
+        if args.command in cli_exports.COMMANDS:
+            return cli_exports.run(args, catalogue)
         if args.command in ("evaluate", "polytope", "failures"):
             configuration = build_configuration(_spec(args, catalogue), catalogue)
             result = evaluate(configuration).to_dict()
@@ -206,6 +250,8 @@ def main(argv: list[str] | None = None) -> int:
                 if args.tilt_sweep:
                     payload["tilt_sweep"] = [asdict(p) for p in tilt_sweep(configuration)]
                 _emit(payload, args.json, cli_render.polytope)
+        elif args.command == "simulate":
+            _emit(_simulate(args, catalogue), args.json, cli_render.mission)
         elif args.command == "catalogue":
             _emit(_catalogue_data(catalogue), args.json, cli_render.catalogue)
         elif args.what == "table7":

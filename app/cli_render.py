@@ -163,3 +163,18 @@ def failures(data: dict) -> str:
                f"{len(data['failures']) - len(singles)} double failures (rotors numbered from 1)")
     return "\n".join([head, summary, "", table(
         ["failed", "hovers", "ACAI", "ACAI 6-DOF", "lateral N", "rank"], rows)])
+
+
+def mission(data: dict) -> str:
+    """The summary of a simulated mission."""
+    s = data["summary"]
+    keys = [("completed", "completed"), ("duration_s", "duration, s"), ("energy_wh", "energy, Wh"),
+            ("sorties", "sorties"), ("coverage_fraction", "coverage"),
+            ("tank_empty_time_s", "tank empty at, s"), ("payload_final_kg", "payload left, kg"),
+            ("max_tracking_error_m", "max tracking error, m"), ("max_tilt_deg", "max tilt, deg"),
+            ("saturation_fraction", "time saturated"), ("min_reserve_fraction", "lowest reserve"),
+            ("real_time_factor", "x real time")]
+    rows = [[label, fmt(s.get(key)) if not isinstance(s.get(key), bool) else str(s[key])]
+            for key, label in keys if key in s]
+    return "\n".join([f"{data['mission']} · {data['configuration']}", "",
+                      table(["mission", "value"], rows), "", s["reason"]])

@@ -11,9 +11,21 @@ from fastapi.middleware.cors import CORSMiddleware
 from app import __version__
 from app.api import problems
 from app.api.guards import BodySizeLimit
-from app.api.routes import batteries, configurations, epu_setups, evaluate, health, models, scene
+from app.api.routes import (
+    batteries,
+    configurations,
+    epu_setups,
+    evaluate,
+    exports,
+    health,
+    imports,
+    missions,
+    models,
+    scene,
+)
 from app.catalogue.loader import load_catalogue
 from app.config import Settings
+from app.missions import MissionRunner
 from app.scene_wiring import start_scene
 from app.storage import migrate
 from app.storage.database import make_engine, session_factory
@@ -42,7 +54,9 @@ def create_app(settings: Settings | None = None) -> FastAPI:
         if added:
             log.info("seeded %d catalogue entries", len(added))
         app.state.scene = start_scene(app.state.sessions) if settings.scene else None
+        app.state.missions = MissionRunner(app.state.sessions)
         yield
+        app.state.missions.shutdown()
         if app.state.scene is not None:
             app.state.scene.stop()
         engine.dispose()
@@ -54,7 +68,8 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     app.state.sessions = session_factory(engine)
     app.state.scene = None
     problems.install(app)
-    for module in (health, epu_setups, batteries, configurations, evaluate, models):
+    for module in (health, epu_setups, batteries, configurations, evaluate, models, missions,
+                   exports, imports):
         app.include_router(module.router, prefix=API_PREFIX)
     app.include_router(scene.router)
     if settings.cors_origins:

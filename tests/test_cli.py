@@ -94,3 +94,20 @@ def test_polytope_and_failures_commands():
     assert all(f["can_hover"] for f in failures if len(f["failed_rotors"]) == 1)
     bad = heavylift("polytope", "--topology", "X6", "--tilt-sweep")
     assert bad.returncode == 2 and "topology: a tilt sweep needs" in bad.stderr
+
+
+def test_simulate_presets_and_files(tmp_path):
+    run = heavylift("simulate", "--preset", "paper-spraying-ptx6", "--json")
+    assert run.returncode == 0, run.stderr
+    summary = json.loads(run.stdout)["summary"]
+    assert summary["completed"] is True and summary["max_tilt_deg"] < 0.5  # PTX6 holds attitude
+    path = tmp_path / "mission.json"
+    path.write_text(json.dumps({
+        "configuration": {"topology": "X8", "setup": "Setup 6", "battery": "Maxamps 34Ah",
+                          "battery_count": 2, "payload_kg": 10},
+        "mission": {"route": {"type": "hover", "duration_s": 20}}}))
+    run = heavylift("simulate", str(path))
+    assert run.returncode == 0, run.stderr
+    assert "Completes" in run.stdout
+    bad = heavylift("simulate", "--preset", "paper-sowing")
+    assert bad.returncode == 2 and "preset: unknown mission preset" in bad.stderr

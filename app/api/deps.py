@@ -19,7 +19,9 @@ def get_session(request: Request) -> Iterator[Session]:
         yield session
 
 
-SessionDep = Annotated[Session, Depends(get_session)]
+# scope="function": commit (or roll back) before the response is sent, so a client never
+# reads before its own write landed and a failed commit is reported, not swallowed.
+SessionDep = Annotated[Session, Depends(get_session, scope="function")]
 
 
 def get_catalogue(session: SessionDep) -> DatabaseCatalogue:

@@ -138,6 +138,9 @@ class MissionRow(Versioned, Base):
     spec: Mapped[dict[str, Any]] = mapped_column(default=dict)
     status: Mapped[str] = mapped_column(String(20), default="created")
     summary: Mapped[dict[str, Any] | None]
+    progress: Mapped[float] = mapped_column(default=0.0, server_default="0")
+    result: Mapped[dict[str, Any] | None]  # downsampled time series for plotting
+    error: Mapped[str | None] = mapped_column(Text)
 
 
 class SweepRow(Versioned, Base):

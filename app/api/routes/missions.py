@@ -1,0 +1,73 @@
+"""Missions: POST /configurations/{id}/missions runs one in the background;
+GET /missions/{id} gives status, progress and summary; /missions/{id}/results the
+time series downsampled for plotting."""
+
+from __future__ import annotations
+
+from typing import Annotated
+
+from fastapi import APIRouter, BackgroundTasks, Query, Request
+
+from app.api.deps import SessionDep, Writer
+from app.api.paging import RowId
+from app.api.schemas.common import PROBLEMS
+from app.api.schemas.missions import MissionCreate, MissionRead
+from app.missions import mission_and_options
+from app.storage import repository as repo
+from app.storage.errors import ConflictError
+from app.storage.models import ConfigurationRow, MissionRow
+
+router = APIRouter(tags=["missions"], responses=PROBLEMS)
+
+
+def read(row: MissionRow) -> MissionRead:
+    return MissionRead(id=row.id, configuration_id=row.configuration_id, name=row.name,
+                       status=row.status, progress=row.progress, summary=row.summary,
+                       error=row.error, created_at=row.created_at, updated_at=row.updated_at)
+
+
+@router.post("/configurations/{configuration_id}/missions", status_code=202,
+             response_model=MissionRead, dependencies=[Writer],
+             summary="Simulate a mission with a stored configuration (runs in the background)")
+def create_mission(configuration_id: RowId, body: MissionCreate, request: Request, session: SessionDep,
+                   background: BackgroundTasks):
+    configuration = repo.get_row(session, ConfigurationRow, configuration_id, "configuration")
+    spec = body.model_dump(exclude_none=True)
+    mission, _ = mission_and_options(spec, configuration.name)  # refuse bad specs before queueing
+    row = MissionRow(name=body.name or mission.name or body.preset or "mission",
+                     configuration_id=configuration_id, spec=spec, status="queued")
+    session.add(row)
+    session.flush()
+    # Background tasks run after the response, so after this request's transaction commits.
+    background.add_task(request.app.state.missions.submit, row.id)
+    return read(row)
+
+
+@router.get("/missions/{mission_id}", response_model=MissionRead, summary="Status, progress, summary")
+def get_mission(mission_id: RowId, session: SessionDep):
+    return read(repo.get_row(session, MissionRow, mission_id, "mission"))
+
+
+@router.get("/configurations/{configuration_id}/missions", response_model=list[MissionRead],
+            summary="The missions of a configuration, newest first")
+def configuration_missions(configuration_id: RowId, session: SessionDep):
+    repo.get_row(session, ConfigurationRow, configuration_id, "configuration")
+    rows = (session.query(MissionRow).filter_by(configuration_id=configuration_id)
+            .order_by(MissionRow.id.desc()).limit(100))
+    return [read(r) for r in rows]
+
+
+@router.get("/missions/{mission_id}/results", summary="Time series for plotting (downsampled)")
+def mission_results(mission_id: RowId, session: SessionDep,
+                    points: Annotated[int, Query(ge=2, le=2000)] = 500):
+    row = repo.get_row(session, MissionRow, mission_id, "mission")
+    if row.status != "done":
+        raise ConflictError(f"mission {mission_id} is {row.status}; results come when it is done",
+                            field="status")
+    series = row.result
+    count = len(series["time_s"])
+    if count > points:
+        step = (count - 1) / (points - 1)
+        keep = sorted({round(i * step) for i in range(points)})
+        series = {k: [v[i] for i in keep] for k, v in series.items()}
+    return {"mission_id": mission_id, "points": len(series["time_s"]), "series": series}

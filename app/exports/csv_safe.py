@@ -1,0 +1,57 @@
+"""CSV that a spreadsheet cannot execute (OWASP "CSV injection").
+
+A text cell that begins with ``=``, ``+``, ``-``, ``@`` (or a tab or carriage return,
+which some spreadsheets skip before reading a formula) gets a leading apostrophe, so
+``=HYPERLINK(...)`` or ``-2+3+cmd|...`` is shown as text. Numbers that heavylift computed
+are written as numbers (``-0.5`` is a number to every spreadsheet, not a formula), so the
+values stay usable.
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import math
+from collections.abc import Iterable, Sequence
+
+from app.exports.sheet import Sheet
+
+DANGEROUS_FIRST = ("=", "+", "-", "@", "\t", "\r")
+
+
+def neutralise(value) -> str:
+    """One cell as text that no spreadsheet evaluates."""
+    if value is None:
+        return ""
+    if isinstance(value, bool):
+        return "yes" if value else "no"
+    if isinstance(value, float):
+        return repr(value) if math.isfinite(value) else ""
+    if isinstance(value, int):
+        return str(value)
+    text = str(value)
+    return "'" + text if text.startswith(DANGEROUS_FIRST) else text
+
+
+def write_csv(rows: Iterable[Sequence]) -> str:
+    """Rows of cells -> CSV text (RFC 4180 quoting, CRLF), every cell neutralised."""
+    buffer = io.StringIO()
+    writer = csv.writer(buffer)
+    for row in rows:
+        writer.writerow([neutralise(c) for c in row])
+    return buffer.getvalue()
+
+
+def sheet_csv(sheet: Sheet) -> str:
+    """The sheet as CSV: a block per table (title line, header line, rows, blank line),
+    then the warnings and the sources."""
+    rows: list[Sequence] = [[sheet.title], [sheet.subtitle],
+                            ["heavylift version", sheet.version], ["generated", sheet.generated_at],
+                            ["feasible", sheet.feasible], []]
+    for table in sheet.tables.values():
+        rows += [[table.title], list(table.columns), *table.rows]
+        rows += [[table.note]] if table.note else []
+        rows.append([])
+    rows += [["warnings"], *([w] for w in (*sheet.reasons, *sheet.warnings)), []]
+    rows += [["source of", "source"], *sheet.sources]
+    return write_csv(rows)

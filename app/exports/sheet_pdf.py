@@ -1,0 +1,203 @@
+"""The sheet as a two-page A4 PDF, drawn with matplotlib's PDF backend.
+
+Page 1: title, the aircraft in 3-D, the configuration, the mass budget as chart and
+table, propulsion, hover, energy, flight controller. Page 2: polytope and failures, the
+rotor table, the allocation matrix, the EPU maps, warnings and the sources of the
+catalogue values. The text stays searchable and extractable (matplotlib's Type 3 fonts
+carry glyph names; pypdf and pdftotext read them back).
+"""
+
+from __future__ import annotations
+
+import io
+import textwrap
+
+import matplotlib
+from matplotlib.backends.backend_pdf import PdfPages
+from matplotlib.figure import Figure
+
+from app.exports.figures import RENDER_LOCK, draw_aircraft, draw_epu, draw_mass, epu_panels
+from app.exports.sheet import Sheet, Table, fmt
+
+A4_IN = (8.27, 11.69)
+ROW_H = 0.015  # figure fraction per table row
+FONT = 6.5
+MARGIN = 0.04
+GAP = 0.012
+POINTS_PER_INCH = 72.0
+MAX_FAILURE_ROWS = 8
+EPU_ROW = 0.1  # figure fraction per row of EPU charts
+CHAR_WIDTH_EM = 0.55  # average glyph width of DejaVu Sans, in font sizes
+
+
+def _wrap(lines: list[str], width: float, fontsize: float) -> list[str]:
+    """Lines wrapped to a strip ``width`` (figure fraction) wide at ``fontsize`` points."""
+    chars = _chars(width, fontsize)
+    return [w for line in lines
+            for w in (textwrap.wrap(line, chars, subsequent_indent="   ") or [""])]
+
+
+def _chars(width: float, fontsize: float) -> int:
+    """How many average characters fit a strip ``width`` (figure fraction) wide."""
+    return int(width * A4_IN[0] * POINTS_PER_INCH / (CHAR_WIDTH_EM * fontsize))
+
+
+def _clip(text: str, chars: int) -> str:
+    return text if len(text) <= chars else text[: chars - 1] + "…"
+
+
+def _line_step(fontsize: float) -> float:
+    """Height of one text line, figure fraction."""
+    return fontsize * 1.35 / POINTS_PER_INCH / A4_IN[1]
+
+
+class _Column:
+    """Places tables top-down in a vertical strip of the page."""
+
+    def __init__(self, fig: Figure, left: float, width: float, top: float) -> None:
+        self.fig, self.left, self.width, self.y = fig, left, width, top
+
+    def _title(self, text: str) -> None:
+        self.fig.text(self.left, self.y, text, fontsize=FONT + 1.5, weight="bold", va="bottom")
+
+    def table(self, table: Table, widths: tuple[float, ...] | None = None,
+              max_rows: int | None = None) -> None:
+        rows = list(table.rows)
+        extra = len(rows) - max_rows if max_rows and len(rows) > max_rows else 0
+        if extra:
+            rows = rows[:max_rows] + [(f"... {extra} more",
+                                       *([""] * (len(table.columns) - 1)))]
+        height = ROW_H * (len(rows) + 1)
+        self._title(table.title)
+        ax = self.fig.add_axes((self.left, self.y - height - 0.003, self.width, height))
+        ax.axis("off")
+        fractions = widths or (1.0 / len(table.columns),) * len(table.columns)
+        room = [max(_chars(f * self.width, FONT) - 1, 3) for f in fractions]
+        cells = [[_clip(fmt(c), n) for c, n in zip(row, room, strict=True)] for row in rows]
+        drawn = ax.table(cellText=cells, colLabels=list(table.columns), bbox=(0, 0, 1, 1),
+                         cellLoc="left", colLoc="left", colWidths=list(widths) if widths else None)
+        drawn.auto_set_font_size(False)
+        drawn.set_fontsize(FONT)
+        for (r, _), cell in drawn.get_celld().items():
+            cell.set_linewidth(0.3)
+            if r == 0:
+                cell.set_facecolor("#e8e8e8")
+        self.y -= height + 0.003
+        if table.note:
+            lines = _wrap([table.note], self.width, FONT - 1)
+            self.fig.text(self.left, self.y - 0.003, "\n".join(lines), fontsize=FONT - 1, va="top",
+                          color="0.25", linespacing=1.2)
+            self.y -= _line_step(FONT - 1) * len(lines) + 0.004
+        self.y -= GAP + 0.012
+
+    def text(self, title: str, lines: list[str], fontsize: float, bottom: float = MARGIN) -> None:
+        """Wrapped lines under a title, cut off (with a note) at ``bottom``."""
+        self._title(title)
+        wrapped = _wrap(lines, self.width, fontsize) or ["none"]
+        step = _line_step(fontsize)
+        room = max(int((self.y - bottom) / step) - 1, 1)
+        if len(wrapped) > room:
+            left = len(wrapped) - room + 1
+            wrapped = wrapped[: room - 1] + [f"... {left} more lines in the HTML/CSV/JSON sheet"]
+        self.fig.text(self.left, self.y - 0.004, "\n".join(wrapped), fontsize=fontsize,
+                      va="top", linespacing=1.2)
+        self.y -= step * (len(wrapped) + 1) + GAP + 0.01
+
+    def fits(self, lines: list[str], fontsize: float, bottom: float = MARGIN) -> bool:
+        """Whether :meth:`text` would show every line above ``bottom``."""
+        needed = _line_step(fontsize) * (len(_wrap(lines, self.width, fontsize)) + 2)
+        return self.y - needed > bottom
+
+
+QUANTITY = (0.55, 0.33, 0.12)
+
+
+def _notes(sheet: Sheet) -> list[str]:
+    return [f"- {w}" for w in (*sheet.reasons, *sheet.warnings)]
+
+
+def _grouped_sources(sources) -> list[str]:
+    """One line per distinct source: 'Table 5: battery.Maxamps 22Ah.{c_rate, capacity_ah}'."""
+    by_text: dict[str, dict[str, list[str]]] = {}
+    for key, text in sources:
+        prefix, _, leaf = key.rpartition(".")
+        by_text.setdefault(text, {}).setdefault(prefix, []).append(leaf)
+    lines = []
+    for text, groups in by_text.items():
+        keys = [f"{p}.{{{', '.join(leaves)}}}" if len(leaves) > 1 else f"{p}.{leaves[0]}"
+                for p, leaves in groups.items()]
+        lines.append(f"{text}: {'; '.join(k.lstrip('.') for k in keys)}")
+    return lines
+
+
+def _page_one(sheet: Sheet) -> tuple[Figure, bool]:
+    """Page 1, and whether the warnings found room on it."""
+    fig = Figure(figsize=A4_IN)
+    fig.text(MARGIN, 0.965, sheet.title, fontsize=14, weight="bold")
+    fig.text(MARGIN, 0.948, sheet.subtitle, fontsize=8.5)
+    verdict = "feasible" if sheet.feasible else "NOT FEASIBLE (reasons under the warnings)"
+    fig.text(MARGIN, 0.934, f"heavylift {sheet.version} · generated {sheet.generated_at} · "
+             f"{verdict}", fontsize=7, color="0.3")
+    aircraft = fig.add_axes((0.0, 0.60, 0.54, 0.32), projection="3d")
+    draw_aircraft(aircraft, sheet)
+    right = _Column(fig, 0.56, 0.40, 0.905)
+    right.table(sheet.tables["configuration"], QUANTITY)
+    draw_mass(fig.add_axes((0.10, 0.535, 0.80, 0.035)), sheet)
+    left = _Column(fig, MARGIN, 0.44, 0.465)
+    for key in ("mass", "energy"):
+        left.table(sheet.tables[key], QUANTITY)
+    right = _Column(fig, 0.52, 0.44, 0.465)
+    for key in ("propulsion", "hover", "flight_controller"):
+        right.table(sheet.tables[key], QUANTITY)
+    below = _Column(fig, MARGIN, 1 - 2 * MARGIN, min(left.y, right.y))
+    if below.fits(_notes(sheet), FONT):
+        below.text("Feasibility and warnings", _notes(sheet), FONT)
+        return fig, True
+    return fig, False
+
+
+def _page_two(sheet: Sheet, with_notes: bool) -> Figure:
+    fig = Figure(figsize=A4_IN)
+    fig.text(MARGIN, 0.972, f"{sheet.title} (page 2)", fontsize=9, weight="bold")
+    head = _Column(fig, MARGIN, 1 - 2 * MARGIN, 0.945)
+    if with_notes:
+        head.text("Feasibility and warnings", _notes(sheet), FONT, bottom=0.75)
+    top = head.y
+    if "envelope" in sheet.tables:
+        left = _Column(fig, MARGIN, 0.44, top)
+        left.table(sheet.tables["envelope"], QUANTITY)
+        right = _Column(fig, 0.52, 0.44, top)
+        right.table(sheet.tables["failures"], (0.3, 0.14, 0.18, 0.26, 0.12), MAX_FAILURE_ROWS)
+        top = min(left.y, right.y)
+    full = _Column(fig, MARGIN, 1 - 2 * MARGIN, top)
+    full.table(sheet.tables["rotors"])
+    allocation = sheet.tables["allocation"]
+    n = len(allocation.columns) - 1
+    full.table(allocation, (0.13, *([0.87 / n] * n)))
+    panels = epu_panels(sheet)
+    if panels:
+        rows = -(-len(panels) // 3)
+        height = EPU_ROW * rows
+        full._title("EPU maps")
+        axes = []
+        for i in range(len(panels)):
+            r, c = divmod(i, 3)
+            bottom = full.y + 0.015 - (r + 1) * EPU_ROW
+            axes.append(fig.add_axes((MARGIN + 0.04 + c * 0.31, bottom, 0.24, 0.055)))
+        draw_epu(axes, sheet)
+        full.y -= height + 0.03
+    full.text("Sources of the catalogue values", _grouped_sources(sheet.sources), FONT - 1.5)
+    return fig
+
+
+def sheet_pdf(sheet: Sheet) -> bytes:
+    """The PDF file's bytes."""
+    buffer = io.BytesIO()
+    with RENDER_LOCK, matplotlib.rc_context({"font.family": "DejaVu Sans"}):
+        metadata = {"Title": sheet.title, "Subject": sheet.subtitle,
+                    "Creator": f"heavylift {sheet.version}"}
+        with PdfPages(buffer, metadata=metadata) as pdf:
+            first, notes_placed = _page_one(sheet)
+            for page in (first, _page_two(sheet, with_notes=not notes_placed)):
+                pdf.savefig(page)
+    return buffer.getvalue()

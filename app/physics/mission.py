@@ -1,0 +1,205 @@
+"""Missions: routes, dispersal, sorties, and the simulator's one entry point :func:`simulate`.
+
+Frames: earth ENU (X east, Y north, Z up, m), origin at the base; body X forward, Y left,
+Z up. A sortie takes off from the base (in hover trim at the base position), flies to the
+work, works, returns horizontally and descends to the base. Interrupted by an empty tank
+or by the battery reaching its return threshold, the aircraft returns, the battery is
+swapped for a full one and the tank refilled (``service_time_s``), and the next sortie
+resumes where the work stopped, up to ``max_sorties``. There is no ground model: take-off
+and landing are hover at the base height.
+
+The return threshold is the reserve plus the charge to fly home from the farthest work
+point at hover power (with 30 % margin). A mission completes when all the work is done and
+every landing leaves at least ``reserve_fraction`` of the charge (20 %: issue 5, the same
+as 1 - the 80 % depth of discharge that the sizing uses).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+import math
+import time
+from dataclasses import dataclass, field, replace
+
+import numpy as np
+
+from app.physics.battery_model import CUTOFF_CELL_V, battery_model
+from app.physics.configuration import Configuration
+from app.physics.control import design_controller
+from app.physics.coverage import Leg, lawnmower, transit
+from app.physics.dynamics import aircraft_model
+from app.physics.errors import DomainError, UnknownNameError
+from app.physics.flight import Flight
+from app.physics.mission_result import MissionResult, summarise
+from app.physics.mission_spec import (ROUTES, Dispersal, FieldCoverage, Hover, Mission,
+                                      SimulationOptions, StepResponse, Waypoints,
+                                      mission_from_mapping, options_from_mapping)
+
+__all__ = [
+    "MISSION_PRESETS", "ROUTES", "Dispersal", "FieldCoverage", "Hover", "Mission", "MissionPreset",
+    "MissionResult", "SimulationOptions", "StepResponse", "Waypoints", "mission_from_mapping",
+    "mission_preset", "options_from_mapping", "simulate", "work_legs",
+]
+
+
+@dataclass(frozen=True)
+class MissionPreset:
+    """A named scenario: the catalogue configuration it flies, the mission and options."""
+
+    name: str
+    description: str
+    configuration: str
+    mission: Mission
+    options: SimulationOptions
+    sources: dict[str, str] = field(default_factory=dict, compare=False, hash=False)
+
+
+_PAPER_SOURCES = {
+    "area_m2": "section 4.1: plot area 6000 m^2",
+    "speed_m_s": "section 4.1: reference speed 2 m/s",
+    "liquid_l_min": "section 4.1: 15 L tank sprayed at 1.5 L/min",
+    "swath_m": "paper-notes: 6000 m^2 at 2 m/s in the 600 s the tank lasts implies 5 m",
+    "inertia_kg_m2": "section 4.1: Ixx = Iyy = 5.1, Izz = 9.3 N m s^2 at the start",
+    "altitude_m": "estimate: 3 m, the spraying height of the sprayers cited in section 1",
+    "controller": "section 4.1: cascade PID (LQR also available)",
+}
+
+
+def _paper_preset(name: str, configuration: str, description: str) -> MissionPreset:
+    route = FieldCoverage(area_m2=6000.0, swath_m=5.0, speed_m_s=2.0, altitude_m=3.0)
+    mission = Mission(route=route, dispersal=Dispersal(liquid_l_min=1.5), name=name)
+    options = SimulationOptions(inertia_kg_m2=(5.1, 5.1, 9.3))
+    return MissionPreset(name, description, configuration, mission, options, _PAPER_SOURCES)
+
+
+MISSION_PRESETS: dict[str, MissionPreset] = {
+    preset.name: preset for preset in (
+        _paper_preset("paper-spraying-x6", "Spraying X6 (section 4.1)",
+                      "Section 4.1: hexarotor X6 sprays a 6000 m^2 plot at 2 m/s, 15 L at 1.5 L/min"),
+        _paper_preset("paper-spraying-ptx6", "Spraying PTX6 20° (section 4.1)",
+                      "Section 4.1: the PTX6 with 20 deg tilt flies the same plot at zero attitude"),
+    )
+}
+
+
+def mission_preset(name: str) -> MissionPreset:
+    """The preset called ``name`` (case-insensitive)."""
+    wanted = str(name).strip().lower()
+    for key, preset in MISSION_PRESETS.items():
+        if key == wanted:
+            return preset
+    raise UnknownNameError(f"unknown mission preset {name!r}; known: {', '.join(MISSION_PRESETS)}",
+                           field="preset")
+
+
+def work_legs(mission: Mission) -> list[Leg]:
+    """The route as legs (earth ENU), without the transits to and from the base."""
+    route, accel = mission.route, mission.max_acceleration_m_s2
+    if isinstance(route, Hover):
+        at = tuple(route.position_m) if route.position_m is not None else tuple(mission.base_m)
+        return [Leg("hold", at, at, 1.0, accel, hold_s=route.duration_s)]
+    if isinstance(route, StepResponse):
+        target = tuple(float(b + o) for b, o in zip(mission.base_m, route.offset_m))
+        return [Leg("step", tuple(mission.base_m), target, 1.0, accel, hold_s=route.duration_s,
+                    step=True, yaw_rad=math.radians(route.yaw_deg))]
+    if isinstance(route, Waypoints):
+        points = [tuple(float(v) for v in p) for p in route.points_m]
+        legs = [Leg("hold", points[0], points[0], route.speed_m_s, accel, hold_s=route.hold_s)]
+        legs += [Leg("waypoint", a, b, route.speed_m_s, accel, hold_s=route.hold_s)
+                 for a, b in zip(points, points[1:])]
+        return [leg for leg in legs if leg.duration_s > 0]
+    length, width = route.sides_m()
+    return lawnmower(route.origin_m, length, width, route.swath_m, route.altitude_m,
+                     route.speed_m_s, accel)
+
+
+def _return_threshold(mission: Mission, legs: list[Leg], hover_power_w: float, energy_wh: float) -> float:
+    """State of charge at which a working aircraft turns home (see module docstring)."""
+    if isinstance(mission.route, StepResponse):
+        return mission.reserve_fraction
+    base = np.array(mission.base_m)
+    seconds = 10.0 + 2.0 * mission.transit_speed_m_s / mission.max_acceleration_m_s2
+    farthest = max(float(np.hypot(*(np.array(p) - base)[:2]) / mission.transit_speed_m_s
+                         + abs(p[2] - base[2]) / mission.climb_rate_m_s)
+                   for leg in legs for p in (leg.start_m, leg.end_m))
+    charge = 1.3 * (hover_power_w + mission.auxiliary_power_w) * (seconds + farthest) / 3600.0 / energy_wh
+    return mission.reserve_fraction + charge
+
+
+def simulate(configuration: Configuration, mission: Mission,
+             options: SimulationOptions = SimulationOptions(),
+             progress: Callable[[float], None] | None = None) -> MissionResult:
+    """Fly ``mission`` with ``configuration`` in closed loop; see the module docstring.
+
+    progress: called with the share of the route's work time flown (0-1) after each leg.
+
+    Raises DomainError for bad input (an uncharacterised setup, a payload the rotors cannot
+    hover, a dispersal mission without payload). A mission that cannot be flown is not an
+    error: the result says why in ``summary["reason"]``.
+    """
+    started = time.perf_counter()
+    if mission.dispersal is not None and configuration.payload_kg <= 0:
+        raise DomainError("a dispersal mission needs a payload to disperse", field="payload_kg")
+    tank = options.tank
+    if mission.dispersal is not None:
+        tank = replace(tank, density_kg_m3=mission.dispersal.density_kg_m3)
+    model = aircraft_model(configuration, options.inertia_kg_m2, tank, options.drag_area_m2,
+                           options.motor_time_constant_s)
+    design = design_controller(model, options.controller)
+    battery = battery_model(configuration.pack, options.internal_resistance_ohm)
+    legs = work_legs(mission)
+    flow = 0.0
+    if mission.dispersal is not None:
+        route = mission.route
+        flow = mission.dispersal.flow_kg_s(route.swath_m, route.speed_m_s)
+    flight = Flight(model, design, battery, options, mission.auxiliary_power_w, CUTOFF_CELL_V)
+    threshold = _return_threshold(mission, legs, flight.hover_power_w, battery.nominal_voltage_v
+                                  * battery.capacity_ah)
+    estimate = sum(leg.duration_s for leg in legs) + 120.0
+    flight.prepare_wind(options.wind, mission.max_sorties * 2.0 * estimate + 600.0)
+    outcome = _fly_sorties(flight, mission, legs, flow, threshold, report=progress)
+    return summarise(flight, mission, legs, outcome, threshold, time.perf_counter() - started)
+
+
+def _fly_sorties(flight: Flight, mission: Mission, legs: list[Leg], flow: float, threshold: float,
+                 report: Callable[[float], None] | None = None):
+    """Fly sorties until the work is done, a failure, or ``max_sorties``; returns the outcome."""
+    total_s = sum(leg.duration_s for leg in legs) or 1.0
+    base = tuple(float(v) for v in mission.base_m)
+    returns = not isinstance(mission.route, StepResponse)
+    remaining = list(legs)
+    landings: list[float] = []
+    stop, stop_time = None, None
+    while True:
+        flight.take_off(base)
+        progress = flight.work_time_s
+        out = transit(base, remaining[0].start_m, mission.transit_speed_m_s, mission.climb_rate_m_s,
+                      mission.max_acceleration_m_s2, "transit")
+        code = flight.fly_all(out, flow, threshold)
+        while code == flight.DONE and remaining:
+            leg = remaining[0]
+            code = flight.fly(leg, flow, threshold)
+            if code == flight.DONE:
+                remaining.pop(0)
+                if report is not None:
+                    report(min(1.0, 1.0 - sum(leg.duration_s for leg in remaining) / total_s))
+            else:
+                stop_time = flight.time_s
+                rest = leg.remaining(flight.leg_elapsed_s, flight.leg_arc_m)
+                remaining = ([rest] if rest is not None else []) + remaining[1:]
+        if code in (flight.LOST_CONTROL, flight.BATTERY_EXHAUSTED):
+            return {"stop": code, "landings": landings, "remaining": remaining, "time_s": flight.time_s}
+        stop = code if code != flight.DONE else stop
+        if returns:
+            home = transit(flight.position_m, base, mission.transit_speed_m_s, mission.climb_rate_m_s,
+                           mission.max_acceleration_m_s2, "return")
+            code = flight.fly_all(home, 0.0, -1.0)
+            if code != flight.DONE:
+                return {"stop": code, "landings": landings, "remaining": remaining, "time_s": flight.time_s}
+        landings.append(flight.soc)
+        if not remaining or flight.sortie >= mission.max_sorties:
+            return {"stop": stop, "landings": landings, "remaining": remaining, "time_s": stop_time}
+        if flight.work_time_s <= progress:
+            return {"stop": "no progress", "landings": landings, "remaining": remaining}
+        flight.service(mission.service_time_s)

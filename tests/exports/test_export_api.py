@@ -1,0 +1,59 @@
+"""GET /api/v1/configurations/{id}/sheet.{pdf,html,json,csv} and /px4.params."""
+
+import io
+
+import pypdf
+import pytest
+
+MEDIA = {"pdf": "application/pdf", "html": "text/html", "json": "application/json",
+         "csv": "text/csv"}
+
+
+def stored(client) -> list[dict]:
+    return client.get("/api/v1/configurations?per_page=100").json()["items"]
+
+
+def test_every_stored_configuration_exports_every_format(routed_client):
+    items = stored(routed_client)
+    assert items, "the seed stores the paper's configurations"
+    for item in items:
+        base = f"/api/v1/configurations/{item['id']}"
+        for fmt, media in MEDIA.items():
+            response = routed_client.get(f"{base}/sheet.{fmt}")
+            assert response.status_code == 200, (item["name"], fmt, response.text[:200])
+            assert response.headers["content-type"].startswith(media)
+        params = routed_client.get(f"{base}/px4.params")
+        assert params.status_code == 200 and "\tCA_ROTOR_COUNT\t" in params.text
+        assert params.headers["content-disposition"].endswith('.params"')
+    sheet = routed_client.get(f"/api/v1/configurations/{items[0]['id']}/sheet.json").json()
+    evaluation = routed_client.get(f"/api/v1/configurations/{items[0]['id']}/evaluation").json()
+    assert sheet["evaluation"]["mass"] == evaluation["mass"]
+
+
+def test_pdf_download_holds_the_name_and_mass(routed_client):
+    item = stored(routed_client)[0]
+    response = routed_client.get(f"/api/v1/configurations/{item['id']}/sheet.pdf")
+    assert response.headers["content-disposition"].startswith("attachment; filename=")
+    text = "\n".join(p.extract_text() for p in pypdf.PdfReader(io.BytesIO(response.content)).pages)
+    mass = routed_client.get(f"/api/v1/configurations/{item['id']}/evaluation").json()["mass"]
+    assert item["name"] in text and f"take-off mass {mass['total_kg']:.4g} kg" in text
+
+
+def test_csv_export_of_a_user_configuration_neutralises_its_name(routed_client):
+    created = routed_client.post("/api/v1/configurations", json={
+        "name": "=cmd|' /C calc'!A0", "topology": "X4", "setup": "Setup 4",
+        "battery": "Maxamps 22Ah"})
+    assert created.status_code == 201, created.text
+    text = routed_client.get(f"/api/v1/configurations/{created.json()['id']}/sheet.csv").text
+    assert "name,'=cmd|' /C calc'!A0," in text.replace("\r\n", "\n")
+
+
+@pytest.mark.parametrize("path, status", [
+    ("/api/v1/configurations/999999/sheet.pdf", 404),
+    ("/api/v1/configurations/999999/px4.params", 404),
+    ("/api/v1/configurations/1/sheet.docx", 422),
+])
+def test_missing_or_bad_requests_are_problems(routed_client, path, status):
+    response = routed_client.get(path)
+    assert response.status_code == status
+    assert response.headers["content-type"].startswith("application/problem+json")

@@ -1,0 +1,99 @@
+"""The configuration sheet in its four formats. PDF text is read back with pypdf."""
+
+import csv
+import io
+import json
+from dataclasses import replace
+
+import pypdf
+import pytest
+
+from app import __version__
+from app.exports.csv_safe import neutralise, sheet_csv
+from app.exports.sheet import build_sheet, fmt
+from app.exports.sheet_html import sheet_html
+from app.exports.sheet_pdf import sheet_pdf
+from app.importers import SetupDescription, import_thrust_stand
+from app.physics.evaluate import evaluate
+from app.storage.convert import setup_from_values
+from tests.importers.stand_files import DIAMETER_M, stand_csv
+
+INJECTIONS = ("=HYPERLINK(\"http://x\")", "+1+2", "-2+3+cmd|' /C calc'!A0", "@SUM(A1:A2)")
+
+
+@pytest.fixture(scope="module")
+def x6(configure):
+    c = configure(topology="PTX6", setup="Setup 4", battery="Maxamps 22Ah", battery_count=2,
+                  payload_kg=15, name="Review PTX6 <b>&</b>")
+    return c, build_sheet(c, evaluate(c))
+
+
+def pdf_text(data: bytes) -> tuple[pypdf.PdfReader, str]:
+    reader = pypdf.PdfReader(io.BytesIO(data))
+    return reader, "\n".join(page.extract_text() for page in reader.pages)
+
+
+def test_pdf_opens_with_name_mass_and_version(x6):
+    _, sheet = x6
+    reader, text = pdf_text(sheet_pdf(sheet))
+    assert len(reader.pages) == 2
+    total = sheet.evaluation["mass"]["total_kg"]
+    assert "Review PTX6 <b>&</b>" in text
+    assert f"take-off mass {fmt(total)} kg" in text  # e.g. 44.49 kg
+    assert f"heavylift {__version__}" in text
+    for heading in ("Mass budget", "Allocation matrix Gamma_B", "Rotor failures", "EPU maps",
+                    "Sources of the catalogue values", "Force polytope"):
+        assert heading in text
+    assert reader.metadata.title == "Configuration sheet: Review PTX6 <b>&</b>"
+
+
+def test_html_is_escaped_and_complete(x6):
+    _, sheet = x6
+    page = sheet_html(sheet)
+    assert "<b>&</b>" not in page and "Review PTX6 &lt;b&gt;&amp;&lt;/b&gt;" in page
+    assert page.count("<svg") >= 3  # aircraft, mass budget, EPU fits
+    assert f"heavylift {__version__}" in page and "@media print" in page
+    assert page.count("<table>") == len(sheet.tables)
+
+
+@pytest.mark.parametrize("text", INJECTIONS)
+def test_neutralise_defuses_formulas(text):
+    assert neutralise(text) == "'" + text
+    assert neutralise("Setup 4") == "Setup 4" and neutralise(-0.5) == "-0.5"
+    assert neutralise(None) == ""
+
+
+@pytest.mark.parametrize("text", INJECTIONS)
+def test_csv_sheet_cells_cannot_start_a_formula(configure, text):
+    c = configure(topology="X4", name=text)
+    rows = list(csv.reader(io.StringIO(sheet_csv(build_sheet(c, evaluate(c, envelope=False))))))
+    cells = [cell for row in rows for cell in row]
+    assert "'" + text in cells
+    for cell in cells:
+        if cell and cell[0] in "=+-@":
+            float(cell)  # only numbers may start with a sign
+    mass = next(row for row in rows if row[:1] == ["take-off mass"])
+    assert float(mass[1]) == pytest.approx(evaluate(c, envelope=False).mass.total_kg, rel=1e-12)
+
+
+def test_json_sheet_is_strict_json_with_the_evaluation(x6):
+    c, sheet = x6
+    data = json.loads(json.dumps(sheet.to_dict(), allow_nan=False))
+    assert data["heavylift_version"] == __version__
+    assert data["evaluation"]["mass"]["total_kg"] == pytest.approx(evaluate(c).mass.total_kg)
+    mass_rows = {r[0]: r[1] for r in data["tables"]["mass"]["rows"]}
+    assert mass_rows["take-off mass"] == pytest.approx(data["evaluation"]["mass"]["total_kg"])
+    assert len(data["tables"]["allocation"]["rows"]) == 8  # six wrench rows, k_f, k_tau
+    assert data["tables"]["flight_controller"]["note"].startswith("ArduPilot: no standard frame")
+    assert data["epu_maps"] is None and data["epu_fits"]["power_w"]
+
+
+def test_sheet_of_an_imported_setup_shows_its_measured_maps(configure):
+    result = import_thrust_stand(stand_csv(), SetupDescription(
+        name="stand", propeller_diameter_m=DIAMETER_M, rotor_arm_kg=1.98))
+    setup = setup_from_values(result.setup_values)
+    c = replace(configure(topology="X4", battery="Maxamps 22Ah", name="measured"), setup=setup)
+    sheet = build_sheet(c, measured_points=result.setup_values["measured_points"])
+    assert len(sheet.epu_maps["throttle"]["throttle"]) == 25
+    _, text = pdf_text(sheet_pdf(sheet))
+    assert "Thrust (measured)" in text and "Efficiency" in text

@@ -1,4 +1,6 @@
-"""Switchable overlays: thrust at hover, the force polytope, a failed rotor."""
+"""Switchable overlays: thrust at hover, the force polytope, a failed rotor.
+
+They hang under /aircraft, so they move with the aircraft during mission playback."""
 
 from __future__ import annotations
 
@@ -23,7 +25,7 @@ def thrust_arrows(evaluation: Evaluation, metres_per_newton: float | None = None
         if not np.isfinite(thrust) or thrust <= 0:
             continue
         origin = np.array(rotor.position_m) + np.array(rotor.axis) * 0.08
-        out.append(Part(f"/layers/thrust/rotor_{i}",
+        out.append(Part(f"/aircraft/thrust/rotor_{i}",
                         arrow(origin, np.array(rotor.axis) * thrust * scale, 0.01), P.COLOURS["thrust"]))
     return out
 
@@ -35,4 +37,4 @@ def polytope_mesh(evaluation: Evaluation, metres_per_newton: float) -> Part | No
         return None
     vertices = np.asarray(polytope.vertices) * metres_per_newton
     mesh = trimesh.Trimesh(vertices=vertices, faces=np.asarray(polytope.triangles), process=False)
-    return Part("/layers/polytope", mesh, P.COLOURS["polytope"])
+    return Part("/aircraft/polytope", mesh, P.COLOURS["polytope"])

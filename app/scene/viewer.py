@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import logging
 import socket
+import threading
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, replace
@@ -30,6 +31,8 @@ from app.physics.polytope import force_polytope
 from app.scene import parts as P
 from app.scene.assembly import Part, assemble
 from app.scene.layers import polytope_mesh, thrust_arrows
+from app.scene.mission_layer import Track
+from app.scene.mission_layer import draw as draw_mission
 
 log = logging.getLogger(__name__)
 POLYTOPE_METRES_PER_NEWTON = 1e-3
@@ -106,6 +109,8 @@ class ClientScene:
         self.failed = gui.add_dropdown("Failed rotor", ("none",), initial_value="none")
         self.save_name = gui.add_text("Save as", f"{name} (copy)")
         self.save = gui.add_button("Save as new configuration")
+        self.frame = client.scene.add_frame("/aircraft", show_axes=False)
+        self.playback = MissionPlayback(self)
         for handle in (self.topology, self.setup, self.battery, self.count, self.tilt, self.payload,
                        self.show_thrust, self.show_polytope, self.failed):
             handle.on_update(lambda _event: self.refresh())
@@ -174,7 +179,7 @@ class ClientScene:
 
         mesh = trimesh.Trimesh(remaining.vertices * POLYTOPE_METRES_PER_NEWTON, remaining.triangles,
                                process=False)
-        return Part("/layers/polytope", mesh, P.COLOURS["polytope"])
+        return Part("/aircraft/polytope", mesh, P.COLOURS["polytope"])
 
     def _add(self, part: Part, colour: tuple[int, int, int, int]):
         return self.client.scene.add_mesh_simple(
@@ -189,6 +194,83 @@ class ClientScene:
             self.metrics.content += f"\n\n**Not saved:** {error}"
             return
         self.title.content = f"**{self.save_name.value}** (saved as configuration {new_id})"
+
+
+class MissionPlayback:
+    """The panel's mission folder: fly the section 4.1 spraying mission with the panel's
+    configuration, draw it, and play the aircraft along the flown track."""
+
+    SPEEDS = ("1x", "10x", "30x", "100x")
+
+    def __init__(self, scene: "ClientScene") -> None:
+        self.scene = scene
+        self.track: Track | None = None
+        self.handles: list = []
+        self.playing = threading.Event()
+        gui = scene.client.gui
+        with gui.add_folder("Mission"):
+            self.fly = gui.add_button("Fly the section 4.1 spraying mission")
+            self.status = gui.add_markdown("")
+            self.time = gui.add_slider("Time s", 0.0, 1.0, 0.1, 0.0, disabled=True)
+            self.speed = gui.add_dropdown("Speed", self.SPEEDS, initial_value="30x")
+            self.play = gui.add_button("Play / pause", disabled=True)
+        self.fly.on_click(lambda _e: threading.Thread(target=self._fly, daemon=True).start())
+        self.play.on_click(lambda _e: self._toggle())
+        self.time.on_update(lambda _e: self._pose())
+
+    def _fly(self) -> None:
+        from app.physics.mission import mission_preset, simulate  # numba: compiled on first use
+
+        self.status.content = "flying ..."
+        try:
+            configuration = self.scene.hub.catalogue.build(self.scene.current_spec())
+            preset = mission_preset("paper-spraying-ptx6" if configuration.layout.topology.startswith("PT")
+                                    else "paper-spraying-x6")
+            result = simulate(configuration, preset.mission, replace(preset.options, inertia_kg_m2=None))
+        except DomainError as error:
+            self.status.content = f"**Cannot fly:** {error}"
+            return
+        self.show(Track.from_result(result), result.summary["reason"])
+
+    def show(self, track: Track, reason: str) -> None:
+        for handle in self.handles:
+            handle.remove()
+        self.track = track
+        self.handles = draw_mission(self.scene.client.scene, track)
+        self.status.content = reason
+        self.time.max = round(track.duration_s, 1)
+        self.time.disabled = False
+        self.play.disabled = False
+        self.time.value = 0.0
+        self._pose()
+
+    def _pose(self) -> None:
+        if self.track is None:
+            return
+        position, wxyz = self.track.pose(float(self.time.value) + float(self.track.time_s[0]))
+        self.scene.frame.position = position
+        self.scene.frame.wxyz = wxyz
+        if self.playing.is_set():  # follow the aircraft from behind and above
+            camera = self.scene.client.camera
+            camera.look_at = position
+            camera.position = position + np.array([-12.0, -12.0, 8.0])
+
+    def _toggle(self) -> None:
+        if self.playing.is_set():
+            self.playing.clear()
+            return
+        self.playing.set()
+        threading.Thread(target=self._run, daemon=True).start()
+
+    def _run(self) -> None:
+        step_s = 0.05
+        while self.playing.is_set() and self.track is not None:
+            factor = float(self.speed.value.rstrip("x"))
+            value = float(self.time.value) + factor * step_s
+            if value >= self.time.max:
+                value, _ = self.time.max, self.playing.clear()
+            self.time.value = round(value, 1)
+            time.sleep(step_s)
 
 
 def metrics_markdown(e: Evaluation) -> str:

@@ -89,3 +89,20 @@ def test_a_panel_change_reaches_the_metrics(live_server, browser):
     page.get_by_text("47.0 kg").first.wait_for(timeout=30_000)  # 5 kg more payload
     print(f"panel change to new metrics in the browser: {1000 * (time.perf_counter() - start):.0f} ms")
     assert errors == []
+
+
+def test_mission_playback(live_server, browser):
+    configurations = httpx.get(f"{live_server}/api/v1/configurations").json()["items"]
+    sprayer = next(c for c in configurations if c["name"].startswith("Spraying X6"))
+    page, errors = open_scene(browser, f"{live_server}/viser/configurations/{sprayer['id']}/")
+    page.get_by_role("button", name="Fly the section 4.1 spraying mission").click()
+    page.get_by_text("Completes in 1 sortie").first.wait_for(timeout=90_000)
+    time_box = page.locator("input[type=text]").nth(3)  # Batteries, Tilt, Payload, Time s
+    assert float(time_box.input_value()) == 0.0
+    page.get_by_role("button", name="Play / pause").click()
+    page.wait_for_function("el => parseFloat(el.value) > 5", arg=time_box.element_handle(), timeout=30_000)
+    page.get_by_role("button", name="Play / pause").click()
+    canvas = page.locator("canvas").first.screenshot()
+    # the flown track is drawn in power colours (blue to red through purple)
+    assert coloured_pixels(canvas, (90, 160, 60), 40) > 20  # the field outline, green
+    assert errors == []

@@ -66,19 +66,21 @@ async def _relay(socket: WebSocket, upstream_path: str) -> None:
         await socket.accept(subprotocol=upstream.subprotocol)
 
         async def down() -> None:
-            async for message in upstream:
-                if isinstance(message, bytes):
-                    await socket.send_bytes(message)
-                else:
-                    await socket.send_text(message)
+            with contextlib.suppress(WebSocketDisconnect, websockets.ConnectionClosed, RuntimeError):
+                async for message in upstream:
+                    if isinstance(message, bytes):
+                        await socket.send_bytes(message)
+                    else:
+                        await socket.send_text(message)
 
         async def up() -> None:
-            while True:
-                message = await socket.receive()
-                if message["type"] == "websocket.disconnect":
-                    return
-                await upstream.send(message.get("bytes") if message.get("bytes") is not None
-                                    else message.get("text", ""))
+            with contextlib.suppress(WebSocketDisconnect, websockets.ConnectionClosed, RuntimeError):
+                while True:
+                    message = await socket.receive()
+                    if message["type"] == "websocket.disconnect":
+                        return
+                    await upstream.send(message.get("bytes") if message.get("bytes") is not None
+                                        else message.get("text", ""))
 
         tasks = [asyncio.create_task(down()), asyncio.create_task(up())]
         _, pending = await asyncio.wait(tasks, return_when=asyncio.FIRST_COMPLETED)

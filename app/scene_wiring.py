@@ -37,4 +37,10 @@ def start_scene(sessions) -> SceneHub:
             row_values = configuration_row_values(values, DatabaseCatalogue(session))
             return repo.create_row(session, ConfigurationRow, {**row_values, "origin": "user"}).id
 
-    return SceneHub(SceneCatalogue(setups=setups, batteries=batteries, build=build, load=load, save=save))
+    def stored() -> list[tuple[int, str]]:
+        with sessions() as session:
+            return [(r.id, r.name) for r in session.scalars(
+                select(ConfigurationRow).order_by(ConfigurationRow.id).limit(200))]
+
+    return SceneHub(SceneCatalogue(setups=setups, batteries=batteries, build=build, load=load,
+                                   save=save, stored=stored))

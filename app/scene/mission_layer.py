@@ -28,6 +28,16 @@ class Track:
         return cls(time_s=r.time_s, position_m=r.state[:, 0:3], attitude_rad=r.state[:, 3:6],
                    power_w=r.power_w, reference_m=r.reference_m)
 
+    @classmethod
+    def from_series(cls, series: dict) -> "Track":
+        """From the JSON time series a mission job stores (MissionResult.series())."""
+        column = lambda *names: np.column_stack([np.asarray(series[n], dtype=float) for n in names])  # noqa: E731
+        return cls(time_s=np.asarray(series["time_s"], dtype=float),
+                   position_m=column("x_m", "y_m", "z_m"),
+                   attitude_rad=column("roll_rad", "pitch_rad", "yaw_rad"),
+                   power_w=np.asarray(series["power_w"], dtype=float),
+                   reference_m=np.asarray(series["reference_m"], dtype=float))
+
     @property
     def duration_s(self) -> float:
         return float(self.time_s[-1] - self.time_s[0])

@@ -47,6 +47,7 @@ class SceneCatalogue:
     build: Callable[[ConfigurationSpec], Configuration]
     load: Callable[[int], tuple[ConfigurationSpec, str] | None]
     save: Callable[[ConfigurationSpec], int]
+    stored: Callable[[], list[tuple[int, str]]]  # (id, name) of the stored configurations
 
 
 def free_port() -> int:
@@ -93,6 +94,9 @@ class ClientScene:
         self.nodes: dict[str, tuple[int, object]] = {}  # path -> (content key, scene handle)
         gui = client.gui
         self.title = gui.add_markdown(f"**{name}**")
+        stored = [f"{i}: {n}" for i, n in hub.catalogue.stored()]
+        self.pick = gui.add_dropdown("Stored", ("-",) + tuple(stored), initial_value="-")
+        self.pick.on_update(lambda _event: self._load(self.pick.value))
         self.topology = gui.add_dropdown("Topology", tuple(TOPOLOGIES), initial_value=spec.topology
                                          if spec.topology in TOPOLOGIES else "X6")
         self.setup = gui.add_dropdown("EPU setup", tuple(hub.catalogue.setups), initial_value=str(spec.setup)
@@ -115,6 +119,25 @@ class ClientScene:
                        self.show_thrust, self.show_polytope, self.failed):
             handle.on_update(lambda _event: self.refresh())
         self.save.on_click(lambda _event: self._save())
+        self.refresh()
+
+    def _load(self, choice: str) -> None:
+        """Show a stored configuration: its values go into the panel."""
+        if choice == "-":
+            return
+        loaded = self.hub.catalogue.load(int(choice.split(":", 1)[0]))
+        if loaded is None:
+            return
+        self.spec, self.name = loaded
+        self.title.content = f"**{self.name}**"
+        self.save_name.value = f"{self.name} (copy)"
+        with self.client.atomic():
+            self.topology.value = self.spec.topology if self.spec.topology in TOPOLOGIES else "X6"
+            self.setup.value = str(self.spec.setup)
+            self.battery.value = str(self.spec.battery)
+            self.count.value = int(self.spec.battery_count)
+            self.tilt.value = float(self.spec.tilt_deg or 20.0)
+            self.payload.value = float(self.spec.payload_kg)
         self.refresh()
 
     def current_spec(self) -> ConfigurationSpec:

@@ -62,3 +62,16 @@ def test_results_wait_for_the_mission(client):
     mission = wait(client, created["id"])
     assert mission["status"] == "done"
     assert client.get(f"{API}/missions/{created['id']}/results").status_code == 200
+
+
+def test_offline_playback_page(client):
+    x6 = stored(client, "Spraying X6")
+    created = client.post(f"{API}/configurations/{x6['id']}/missions", json={
+        "mission": {"route": {"type": "waypoints", "points_m": [[0, 0, 5], [20, 0, 5], [20, 20, 5]],
+                              "speed_m_s": 3}}}).json()
+    assert wait(client, created["id"])["status"] == "done"
+    page = client.get(f"{API}/missions/{created['id']}/playback.html")
+    assert page.status_code == 200 and page.headers["content-type"].startswith("text/html")
+    html = page.text
+    assert "window.__VISER_EMBED_DATA__=" in html  # the recording is inlined: no server needed
+    assert len(html) > 800_000  # with the viewer itself

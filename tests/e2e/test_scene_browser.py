@@ -106,3 +106,24 @@ def test_mission_playback(live_server, browser):
     # the flown track is drawn in power colours (blue to red through purple)
     assert coloured_pixels(canvas, (90, 160, 60), 40) > 20  # the field outline, green
     assert errors == []
+
+
+def test_offline_mission_page_plays_from_a_file(live_server, browser, tmp_path):
+    configurations = httpx.get(f"{live_server}/api/v1/configurations").json()["items"]
+    sprayer = next(c for c in configurations if c["name"].startswith("Spraying X6"))
+    mission = httpx.post(f"{live_server}/api/v1/configurations/{sprayer['id']}/missions", json={
+        "mission": {"route": {"type": "waypoints", "points_m": [[0, 0, 3], [15, 0, 3]], "speed_m_s": 3}}},
+        timeout=30).json()
+    for _ in range(300):
+        if httpx.get(f"{live_server}/api/v1/missions/{mission['id']}").json()["status"] == "done":
+            break
+        time.sleep(0.2)
+    page_file = tmp_path / "mission.html"
+    page_file.write_bytes(httpx.get(f"{live_server}/api/v1/missions/{mission['id']}/playback.html",
+                                    timeout=60).content)
+    page = browser.new_page(viewport={"width": 1280, "height": 800})
+    page.goto(page_file.as_uri())  # a file: no server behind it
+    page.locator("canvas").first.wait_for(timeout=30_000)
+    time.sleep(4)
+    canvas = page.locator("canvas").first.screenshot()
+    assert coloured_pixels(canvas, (245, 190, 185), 30) + coloured_pixels(canvas, (190, 205, 245), 30) > 200

@@ -7,12 +7,17 @@ from __future__ import annotations
 from typing import Annotated
 
 from fastapi import APIRouter, BackgroundTasks, Query, Request
+from fastapi.responses import HTMLResponse
 
-from app.api.deps import SessionDep, Writer
+from app.api.deps import CatalogueDep, SessionDep, Writer
 from app.api.paging import RowId
 from app.api.schemas.common import PROBLEMS
 from app.api.schemas.missions import MissionCreate, MissionRead
+from app.catalogue.spec import build_configuration
 from app.missions import mission_and_options
+from app.scene.mission_layer import Track
+from app.scene.recording import mission_html
+from app.storage.catalogue_db import spec_from_row
 from app.storage import repository as repo
 from app.storage.errors import ConflictError
 from app.storage.models import ConfigurationRow, MissionRow
@@ -71,3 +76,17 @@ def mission_results(mission_id: RowId, session: SessionDep,
         keep = sorted({round(i * step) for i in range(points)})
         series = {k: [v[i] for i in keep] for k, v in series.items()}
     return {"mission_id": mission_id, "points": len(series["time_s"]), "series": series}
+
+
+@router.get("/missions/{mission_id}/playback.html", response_class=HTMLResponse,
+            summary="The flown mission as a self-contained page that plays offline")
+def mission_playback(mission_id: RowId, session: SessionDep, catalogue: CatalogueDep):
+    row = repo.get_row(session, MissionRow, mission_id, "mission")
+    if row.status != "done":
+        raise ConflictError(f"mission {mission_id} is {row.status}; the playback comes when it is done",
+                            field="status")
+    configuration_row = repo.get_row(session, ConfigurationRow, row.configuration_id, "configuration")
+    configuration = build_configuration(spec_from_row(configuration_row), catalogue)
+    page = mission_html(configuration, Track.from_series(row.result))
+    return HTMLResponse(page, headers={
+        "Content-Disposition": f'attachment; filename="mission-{mission_id}.html"'})

@@ -75,9 +75,9 @@ class MissionResult:
                  "p_rad_s", "q_rad_s", "r_rad_s")
         out: dict[str, list] = {"time_s": self.time_s.tolist()}
         out.update({name: self.state[:, k].tolist() for k, name in enumerate(names)})
-        for f in fields(self):
-            if f.name not in ("time_s", "state", "summary", "events"):
-                out[f.name] = getattr(self, f.name).tolist()
+        for item in fields(self):
+            if item.name not in ("time_s", "state", "summary", "events"):
+                out[item.name] = getattr(self, item.name).tolist()
         return out
 
 

@@ -304,7 +304,7 @@ def metrics_markdown(e: Evaluation) -> str:
         return "-" if value is None or value != value else f"{value:.{digits}f}"
 
     return "\n".join([
-        f"| | |\n|---|---|",
+        "| | |\n|---|---|",
         f"| take-off mass | {num(e.mass.total_kg)} kg |",
         f"| payload capacity | {num(e.mass.payload_capacity_kg)} kg |",
         f"| hover power | {num(e.hover.power_w, 0)} W |",

@@ -1,8 +1,6 @@
 """The seed catalogue: every value has a source; derived values re-derive from the paper."""
 
-import itertools
 import json
-from pathlib import Path
 
 import numpy as np
 import pytest

@@ -16,8 +16,10 @@ COPY --from=build /wheels /wheels
 RUN pip install --no-cache-dir /wheels/*.whl && rm -rf /wheels
 COPY data ./data
 COPY migrations ./migrations
+COPY frontend ./frontend
 ENV HEAVYLIFT_DATA_DIR=/srv/heavylift/data \
     HEAVYLIFT_MIGRATIONS_DIR=/srv/heavylift/migrations \
+    HEAVYLIFT_FRONTEND_DIR=/srv/heavylift/frontend \
     HEAVYLIFT_DATABASE_URL=sqlite:////var/lib/heavylift/heavylift.db
 USER heavylift
 EXPOSE 8000

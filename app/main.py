@@ -25,6 +25,7 @@ from app.api.routes import (
 )
 from app.catalogue.loader import load_catalogue
 from app.config import Settings
+from app.frontend_app import mount_frontend
 from app.missions import MissionRunner
 from app.scene_wiring import start_scene
 from app.storage import migrate
@@ -72,6 +73,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
                    exports, imports):
         app.include_router(module.router, prefix=API_PREFIX)
     app.include_router(scene.router)
+    mount_frontend(app)
     if settings.cors_origins:
         app.add_middleware(CORSMiddleware, allow_origins=list(settings.cors_origins),
                            allow_methods=["*"], allow_headers=["*"])

@@ -1,0 +1,65 @@
+// plotly.js, served by this server from the installed plotly package (/vendor), loaded
+// on the first chart; one base layout for every chart.
+
+let loading;
+export function plotly() {
+  loading ??= new Promise((resolve, reject) => {
+    if (window.Plotly) return resolve(window.Plotly);
+    const script = document.createElement('script');
+    script.src = '/vendor/plotly.min.js';
+    script.onload = () => resolve(window.Plotly);
+    script.onerror = () => reject(new Error('plotly.js did not load from /vendor/plotly.min.js'));
+    document.head.append(script);
+  });
+  return loading;
+}
+
+export const COLOURS = ['#1f6feb', '#d9480f', '#2b8a3e', '#ae3ec9', '#e8590c', '#0c8599',
+  '#5f3dc4', '#c2255c', '#66a80f', '#495057'];
+
+/** A horizontal legend above the plot area (never over the x-axis title). */
+export const LEGEND_TOP = {orientation: 'h', x: 0, y: 1.02, yanchor: 'bottom'};
+
+const BASE = {
+  margin: {l: 60, r: 20, t: 40, b: 50},
+  font: {family: 'system-ui, -apple-system, "Segoe UI", sans-serif', size: 12, color: '#1d2330'},
+  paper_bgcolor: 'rgba(0,0,0,0)',
+  plot_bgcolor: '#ffffff',
+  legend: LEGEND_TOP,
+  hoverlabel: {namelength: -1},
+};
+
+/** {xaxis, yaxis} with titles. */
+export function axes(x, y, extra = {}) {
+  return {xaxis: {title: {text: x}, automargin: true, zeroline: false},
+    yaxis: {title: {text: y}, automargin: true, zeroline: false}, ...extra};
+}
+
+/** Draw (or redraw) traces into `el`; resolves to the plotly graph div. */
+export async function plot(el, traces, layout = {}, config = {}) {
+  const Plotly = await plotly();
+  await Plotly.react(el, traces, {...BASE, ...layout},
+    {responsive: true, displaylogo: false, ...config});
+  return el;
+}
+
+/** A titled chart box; `el.chart` is the element plotly draws into. */
+export function chartBox(title, className = '') {
+  const chart = document.createElement('div');
+  chart.className = 'chart';
+  const figure = document.createElement('figure');
+  figure.className = `chart-box ${className}`.trim();
+  const caption = document.createElement('figcaption');
+  caption.textContent = title;
+  figure.append(caption, chart);
+  figure.chart = chart;
+  return figure;
+}
+
+/** Free every plot under `root` (WebGL contexts are few). */
+export function purgeAll(root) {
+  if (!window.Plotly) return;
+  for (const el of root.querySelectorAll('.js-plotly-plot')) window.Plotly.purge(el);
+}
+
+export const line = (x, y, name, extra = {}) => ({type: 'scatter', mode: 'lines', x, y, name, ...extra});

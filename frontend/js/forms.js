@@ -1,0 +1,87 @@
+// Forms whose errors are the API's: each problem+json error goes to the control named by
+// its `field` (aria-invalid, text under the control); the detail heads the form.
+import {clear, field, h, select} from './dom.js';
+
+/** A text input for a number: the API, not the browser, judges what was typed. */
+export function numberInput(name, value, attrs = {}) {
+  return h('input', {name, type: 'text', inputmode: 'decimal', autocomplete: 'off',
+    value: value ?? '', dataset: {kind: 'number'}, ...attrs});
+}
+
+/** Controls from specs {name, label, unit, hint, kind: 'number'|'text'|'select'|'textarea', options}. */
+export function controls(specs, values = {}) {
+  return specs.map((spec) => {
+    const value = values[spec.name];
+    let control;
+    if (spec.kind === 'select') control = select({name: spec.name}, spec.options, value);
+    else if (spec.kind === 'textarea') control = h('textarea', {name: spec.name, rows: 2, value: value ?? ''});
+    else if (spec.kind === 'text') control = h('input', {name: spec.name, type: 'text', value: value ?? ''});
+    else control = numberInput(spec.name, value);
+    const label = spec.unit ? `${spec.label} (${spec.unit})` : spec.label;
+    return field(label, control, spec.hint);
+  });
+}
+
+/** Non-empty values by control name: numbers where they parse, the raw text otherwise. */
+export function formValues(form) {
+  const values = {};
+  for (const el of form.elements) {
+    if (!el.name || el.disabled || el.type === 'file' || el.tagName === 'BUTTON') continue;
+    if (el.type === 'checkbox') {
+      values[el.name] = el.checked;
+      continue;
+    }
+    const raw = el.value.trim();
+    if (raw === '') continue;
+    values[el.name] = el.dataset.kind === 'number' && raw !== '' && Number.isFinite(Number(raw)) ? Number(raw) : raw;
+  }
+  return values;
+}
+
+function control(form, name, aliases) {
+  const wanted = aliases[name] ?? name;
+  const base = wanted.split(/[.[]/)[0];
+  const found = form.elements.namedItem(wanted) || form.elements.namedItem(base);
+  return found instanceof RadioNodeList ? found[0] : found;  // a group of checkboxes
+}
+
+function clearErrors(form) {
+  for (const el of form.querySelectorAll('[aria-invalid]')) el.removeAttribute('aria-invalid');
+  for (const el of form.querySelectorAll('.field-error, .form-alert')) clear(el);
+}
+
+/** Show an ApiError on `form`; aliases map an API field to a control name. */
+function showErrors(form, error, aliases = {}) {
+  clearErrors(form);
+  let first = null;
+  for (const {field: name, reason} of error.errors) {
+    const el = name ? control(form, name, aliases) : null;
+    const message = el?.closest('.field, fieldset')?.querySelector('.field-error');
+    if (!message) continue;
+    el.setAttribute('aria-invalid', 'true');
+    message.append(message.textContent ? `; ${reason}` : reason);
+    first ??= el;
+  }
+  const alert = form.querySelector('.form-alert');
+  if (alert) clear(alert, h('strong', {}, error.status ? `${error.title || 'Error'}: ` : ''), error.detail);
+  (first || alert)?.focus?.();
+}
+
+/** Run `action` with the form's submit button disabled; errors go to the form. */
+export async function submitting(form, action, aliases) {
+  const button = form.querySelector('button[type=submit]');
+  if (button) button.disabled = true;
+  clearErrors(form);
+  try {
+    return await action();
+  } catch (error) {
+    if (error.name === 'AbortError') return undefined;
+    showErrors(form, error, aliases);
+    return undefined;
+  } finally {
+    if (button) button.disabled = false;
+  }
+}
+
+/** The alert area at the top of a form (focusable so errors are announced). */
+export const formAlert = () => h('div', {class: 'form-alert', role: 'alert', tabindex: '-1'});

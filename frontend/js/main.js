@@ -1,0 +1,59 @@
+// Entry point: the routes, the navigation state and the optional API token for writes.
+import {getToken, setToken} from './api.js';
+import {purgeAll} from './charts.js';
+import {h} from './dom.js';
+import {href, startRouter} from './router.js';
+import * as catalogue from './pages/catalogue.js';
+import * as compare from './pages/compare.js';
+import * as configuration from './pages/configuration.js';
+import * as configurationForm from './pages/configuration-form.js';
+import * as configurations from './pages/configurations.js';
+import * as explorer from './pages/explorer.js';
+import * as missions from './pages/missions.js';
+import {errorView, pageHeader} from './pages/common.js';
+
+const ROUTES = [
+  {pattern: /^\/(catalogue)?$/, page: catalogue, nav: 'catalogue'},
+  {pattern: /^\/configurations$/, page: configurations, nav: 'configurations'},
+  {pattern: /^\/configurations\/new$/, page: configurationForm, nav: 'configurations'},
+  {pattern: /^\/configurations\/(?<id>\d+)\/edit$/, page: configurationForm, nav: 'configurations'},
+  {pattern: /^\/configurations\/(?<id>\d+)$/, page: configuration, nav: 'configurations'},
+  {pattern: /^\/explorer$/, page: explorer, nav: 'explorer'},
+  {pattern: /^\/compare$/, page: compare, nav: 'compare'},
+  {pattern: /^\/missions$/, page: missions, nav: 'missions'},
+];
+
+const NOT_FOUND = {page: {render(root) {
+  pageHeader(root, 'Page not found', 'There is no page at this address.');
+  root.append(h('p', {}, h('a', {href: href('/catalogue')}, 'Go to the catalogue')));
+}}};
+
+function markNavigation(route) {
+  for (const link of document.querySelectorAll('[data-nav]')) {
+    if (link.dataset.nav === route.nav) link.setAttribute('aria-current', 'page');
+    else link.removeAttribute('aria-current');
+  }
+}
+
+function tokenForm() {
+  const input = document.getElementById('api-token');
+  const status = document.getElementById('api-token-status');
+  input.value = getToken();
+  document.getElementById('token-form').addEventListener('submit', (event) => {
+    event.preventDefault();
+    setToken(input.value.trim());
+    status.textContent = input.value.trim() ? 'Token saved in this browser.' : 'No token: writes go without one.';
+  });
+}
+
+const outlet = document.getElementById('main');
+document.getElementById('skip').addEventListener('click', () => outlet.focus());
+tokenForm();
+startRouter(ROUTES, outlet, {
+  notFound: NOT_FOUND,
+  onRoute: (route) => {
+    purgeAll(outlet);
+    markNavigation(route);
+  },
+  onError: (container, error) => container.append(errorView(error)),
+});

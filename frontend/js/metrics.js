@@ -1,0 +1,88 @@
+// What the pages show of an Evaluation (GET /configurations/{id}/evaluation): the metric
+// definitions, the mass budget chart (like the paper's Figures 14-16) and the 3-D scene.
+import {axes, LEGEND_TOP, plot} from './charts.js';
+import {h} from './dom.js';
+import {num, withUnit, yesNo} from './format.js';
+
+const metric = (key, label, unit, digits, get, format, short = label) =>
+  ({key, label, unit, digits, get, format, short});
+
+/** The columns of the configurations table and the rows of Compare. */
+export const METRICS = [
+  metric('total_kg', 'Take-off mass', 'kg', 1, (e) => e.mass.total_kg, undefined, 'Take-off'),
+  metric('payload_capacity_kg', 'Payload capacity', 'kg', 1, (e) => e.mass.payload_capacity_kg, undefined,
+    'Payload cap.'),
+  metric('hover_power_w', 'Hover power', 'W', 0, (e) => e.hover.power_w, undefined, 'Hover'),
+  metric('capacity_ratio', 'Capacity ratio', 'Ah/kW', 2, (e) => e.energy.capacity_ratio_ah_per_kw, undefined,
+    'Cap. ratio'),
+  metric('endurance_min', 'Endurance', 'min', 1, (e) => e.energy.endurance_min),
+  metric('feasible', 'Feasible', '', 0, (e) => e.feasible, yesNo),
+];
+
+/** More of the evaluation, for the configuration page and Compare. */
+export const MORE_METRICS = [
+  metric('max_takeoff_kg', 'Max take-off mass', 'kg', 1, (e) => e.mass.max_takeoff_kg),
+  metric('hover_throttle', 'Hover throttle', '%', 0, (e) => 100 * e.hover.throttle),
+  metric('hover_current_a', 'Hover current', 'A', 1, (e) => e.hover.current_a),
+  metric('usable_energy_wh', 'Usable energy', 'Wh', 0, (e) => e.energy.usable_energy_wh),
+  metric('max_vertical_force_n', 'Max vertical force', 'N', 0, (e) => e.propulsion.max_vertical_force_n),
+  metric('acai', 'ACAI (hover authority)', 'N', 1, (e) => e.authority?.acai),
+  metric('actuation', 'Actuation', '', 0, (e) => `${e.allocation.actuation_class}, rank ${e.allocation.rank}`, String),
+];
+
+export function metricValue(m, evaluation) {
+  try {
+    return m.get(evaluation);
+  } catch {
+    return null;
+  }
+}
+
+/** The value with its unit (cards), or without (`bare`, under a label that names the unit). */
+export function metricText(m, evaluation, bare = false) {
+  const value = metricValue(m, evaluation);
+  if (m.format) return m.format(value);
+  return bare ? num(value, m.digits) : withUnit(value, m.unit, m.digits);
+}
+
+export const metricLabel = (m, label = m.label) => (m.unit ? `${label} (${m.unit})` : label);
+
+const MASS_PARTS = [
+  ['propulsion_kg', 'Propulsion', '#1f6feb'],
+  ['energy_kg', 'Energy', '#2b8a3e'],
+  ['avionics_kg', 'Avionics', '#ae3ec9'],
+  ['equipment_kg', 'Equipment', '#868e96'],
+  ['payload_kg', 'Payload', '#d9480f'],
+];
+
+/** Stacked mass budget, one bar per evaluation, with the payload capacity still free. */
+export function plotMassBudget(el, evaluations, names) {
+  const horizontal = evaluations.length === 1;
+  const bar = (values, name, color, extra = {}) => ({
+    type: 'bar', name, orientation: horizontal ? 'h' : 'v',
+    [horizontal ? 'x' : 'y']: values, [horizontal ? 'y' : 'x']: names,
+    marker: {color, ...extra.marker}, hovertemplate: `${name}: %{${horizontal ? 'x' : 'y'}:.2f} kg<extra></extra>`,
+  });
+  const traces = MASS_PARTS.map(([key, label, color]) => bar(evaluations.map((e) => e.mass[key]), label, color));
+  traces.push(bar(evaluations.map((e) => Math.max(0, e.mass.max_takeoff_kg - e.mass.total_kg)),
+    'Free payload capacity', '#e9ecef', {marker: {pattern: {shape: '/', fgcolor: '#adb5bd'}}}));
+  const layout = horizontal
+    ? axes('mass (kg)', '', {height: 230, margin: {l: 20, r: 20, t: 40, b: 50}})
+    : axes('', 'mass (kg)', {height: 380, margin: {l: 60, r: 20, t: 40, b: 60}});
+  return plot(el, traces, {...layout, barmode: 'stack', legend: {...LEGEND_TOP, traceorder: 'normal'},
+    yaxis: {...layout.yaxis, showticklabels: !horizontal}});
+}
+
+export function capacityRatioText(evaluation) {
+  const [low, high] = evaluation.energy.capacity_band_ah_per_kw;
+  return `${num(evaluation.energy.capacity_ratio_ah_per_kw, 2)} Ah/kW (band ${num(low, 0)}–${num(high, 0)})`;
+}
+
+/** The viser scene of a stored configuration, embedded (served by the API's port). */
+export function sceneFrame(id, name) {
+  const src = `/viser/configurations/${encodeURIComponent(id)}/`;
+  return h('div', {class: 'scene-wrap'},
+    h('iframe', {class: 'scene', src, title: `3-D scene of ${name}`, allow: 'fullscreen'}),
+    h('p', {class: 'hint'}, 'Drag to orbit, scroll to zoom. ',
+      h('a', {href: src, target: '_blank', rel: 'noopener'}, 'Open the scene in its own tab'), '.'));
+}

@@ -1,0 +1,119 @@
+// One configuration: metrics, mass budget, allocation matrix, force polytope, rotor
+// failures, the embedded 3-D scene and the exports.
+import {exportUrl, get, request} from '../api.js';
+import {chartBox, plot} from '../charts.js';
+import {append, cards, h, linkButton, notice, section} from '../dom.js';
+import {num, sig, withUnit, yesNo} from '../format.js';
+import {METRICS, MORE_METRICS, capacityRatioText, metricText, plotMassBudget, sceneFrame} from '../metrics.js';
+import {href, navigate} from '../router.js';
+import {simpleTable} from '../table.js';
+import {errorView, pageHeader} from './common.js';
+
+const EXPORTS = [
+  ['sheet.pdf', 'Data sheet (PDF)'], ['sheet.html', 'Data sheet (HTML)'], ['sheet.json', 'Data sheet (JSON)'],
+  ['sheet.csv', 'Data sheet (CSV)'], ['px4.params', 'PX4 parameters'], ['model.glb', '3-D model (GLB)'],
+  ['model.stl', '3-D model (STL)'], ['model.obj', '3-D model (OBJ)'],
+];
+
+function metrics(evaluation) {
+  return cards([...METRICS, ...MORE_METRICS].map((m) => [m.label,
+    m.key === 'capacity_ratio' ? capacityRatioText(evaluation) : metricText(m, evaluation)]));
+}
+
+function feasibility(evaluation) {
+  const list = (items) => (items.length ? h('ul', {}, items.map((item) => h('li', {}, item))) : null);
+  return [
+    evaluation.feasible ? notice('success', 'Feasible.') : notice('error', 'Not feasible.', list(evaluation.reasons)),
+    evaluation.warnings.length ? notice('warning', 'Warnings', list(evaluation.warnings)) : null,
+  ];
+}
+
+function allocationTable(allocation, rotors) {
+  const headings = ['', ...rotors.map((rotor, i) => `rotor ${i + 1} (${rotor.spin})`)];
+  const rows = allocation.rows.map((name, i) => [name, ...allocation.matrix[i].map(sig)]);
+  return simpleTable(headings, rows,
+    `Allocation matrix (wrench per ω², rank ${allocation.rank}, ${allocation.actuation_class})`);
+}
+
+function polytopeChart(container, polytope, weightN) {
+  const facts = cards([
+    ['Dimension', String(polytope.dimension)], ['Max vertical force', withUnit(polytope.max_fz_n, 'N', 0)],
+    ['Max lateral force at hover', withUnit(polytope.max_lateral_at_hover_n, 'N', 1)],
+    ['Volume', withUnit(polytope.volume_n3, 'N³', 0)]]);
+  container.append(facts);
+  if (polytope.dimension < 3 || !polytope.triangles.length) {
+    container.append(h('p', {class: 'hint'}, `The zero-moment force set is ${polytope.dimension}-D: ` +
+      'this aircraft makes force only along its body z axis (no mesh to draw).'));
+    return;
+  }
+  const box = chartBox('Zero-moment force polytope (N), with the weight at hover');
+  container.append(box);
+  const [x, y, z] = [0, 1, 2].map((axis) => polytope.vertices.map((v) => v[axis]));
+  const [i, j, k] = [0, 1, 2].map((corner) => polytope.triangles.map((t) => t[corner]));
+  plot(box.chart, [
+    {type: 'mesh3d', x, y, z, i, j, k, opacity: 0.55, color: '#1f6feb', flatshading: true, name: 'polytope',
+      hovertemplate: 'f = (%{x:.0f}, %{y:.0f}, %{z:.0f}) N<extra></extra>'},
+    {type: 'scatter3d', mode: 'markers', x: [0], y: [0], z: [weightN], name: 'weight',
+      marker: {size: 5, color: '#d9480f'}},
+  ], {height: 420, margin: {l: 0, r: 0, t: 10, b: 0}, scene: {xaxis: {title: {text: 'f_x'}},
+    yaxis: {title: {text: 'f_y'}}, zaxis: {title: {text: 'f_z'}}, aspectmode: 'manual',
+    aspectratio: {x: 1, y: 1, z: 1.3}}});
+}
+
+function failureTable(failures) {
+  if (!failures?.length) return h('p', {class: 'hint'}, 'No failure cases were evaluated.');
+  return simpleTable(['Failed rotors', 'Can hover', 'ACAI (N)', 'ACAI 6-DoF', 'Max lateral at hover (N)', 'Rank'],
+    failures.map((f) => [f.failed_rotors.map((r) => r + 1).join(' + '),
+      h('span', {class: f.can_hover ? 'good' : 'bad'}, yesNo(f.can_hover)),
+      num(f.acai, 1), num(f.acai_6dof, 1), num(f.max_lateral_at_hover_n, 1), String(f.rank)]),
+    'One and two rotors out (rotors numbered from 1)');
+}
+
+function exportsList(id) {
+  return h('ul', {class: 'exports'}, EXPORTS.map(([file, label]) =>
+    h('li', {}, h('a', {class: 'button', href: exportUrl(id, file), download: ''}, label))));
+}
+
+function sourcesList(sources) {
+  return h('details', {}, h('summary', {}, `Sources of the values (${Object.keys(sources).length})`),
+    h('dl', {class: 'sources'}, Object.entries(sources).map(([key, value]) => [h('dt', {}, key), h('dd', {}, value)])));
+}
+
+export async function render(root, {params, signal}) {
+  const id = params.id;
+  const [configuration, evaluation] = await Promise.all([
+    get(`/configurations/${id}`, {}, signal), get(`/configurations/${id}/evaluation`, {}, signal)]);
+  const remove = h('button', {type: 'button', class: 'danger'}, 'Delete');
+  pageHeader(root, configuration.name,
+    `${configuration.topology} · ${configuration.setup} · ${configuration.battery} × ${configuration.battery_count}` +
+    ` · payload ${num(configuration.payload_kg, 1)} kg`,
+    linkButton(href(`/configurations/${id}/edit`), 'Edit'),
+    linkButton(href('/missions', {configuration: id}), 'Fly a mission'),
+    linkButton(href('/compare', {ids: id}), 'Compare'), remove);
+  const removeStatus = h('div');
+  remove.addEventListener('click', async () => {
+    if (!window.confirm(`Delete “${configuration.name}”?`)) return;
+    try {
+      await request(`/configurations/${id}`, {method: 'DELETE'});
+      navigate('/configurations');
+    } catch (error) {
+      removeStatus.replaceChildren(errorView(error));
+    }
+  });
+
+  const mass = chartBox('Mass budget (like the paper’s Figures 14–16)', 'wide');
+  const polytope = h('div');
+  append(root, [removeStatus, feasibility(evaluation),
+    section('Metrics', metrics(evaluation)),
+    section('Mass budget', mass),
+    h('div', {class: 'two-col'},
+      section('Force polytope', polytope),
+      section('3-D scene', sceneFrame(id, configuration.name))),
+    section('Allocation', allocationTable(evaluation.allocation, evaluation.rotors)),
+    section('Rotor failures', failureTable(evaluation.failures)),
+    section('Exports', exportsList(id)),
+    section('Sources', sourcesList(evaluation.sources))]);
+  plotMassBudget(mass.chart, [evaluation], [configuration.name]);
+  if (evaluation.polytope) polytopeChart(polytope, evaluation.polytope, evaluation.mass.total_kg * 9.81);
+  else polytope.append(h('p', {class: 'hint'}, 'No polytope in this evaluation.'));
+}

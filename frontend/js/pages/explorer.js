@@ -1,0 +1,188 @@
+// Design-space explorer: run a sweep (POST /sweeps, issue 8), follow it, scatter its
+// results with the Pareto front, filter, and open or save a point as a configuration.
+// While the server has no /sweeps, the page says so and keeps its form disabled.
+import {apiUrl, follow, get, loadCatalogue, offers, pagedItems, post, succeeded} from '../api.js';
+import {chartBox} from '../charts.js';
+import {clear, field, h, notice, section} from '../dom.js';
+import {num, text} from '../format.js';
+import {formAlert, numberInput, submitting} from '../forms.js';
+import {href, navigate, replaceQuery} from '../router.js';
+import {simpleTable} from '../table.js';
+import {sweepControls, sweepSpec} from '../sweep-form.js';
+import {flatten, plotSweep} from '../sweep-plot.js';
+import {checkbox, errorView, pageHeader} from './common.js';
+import {CONFIGURATION_FIELDS} from './configuration-form.js';
+
+const MAX_POINTS = 100_000;
+const UNAVAILABLE = 'Design-space sweeps are not available on this server yet: it does not offer ' +
+  '/api/v1/sweeps (issue 8). Once it does, this page runs sweeps and plots them.';
+
+const configurationOf = (point) => Object.fromEntries(CONFIGURATION_FIELDS
+  .filter((key) => point[key] !== undefined && point[key] !== null).map((key) => [key, point[key]]));
+
+function pointPanel(panel, point, sweepId) {
+  const fields = configurationOf(point);
+  const rows = Object.entries(point).filter(([, value]) => typeof value !== 'object' || value === null)
+    .map(([key, value]) => [key, text(value)]);
+  const status = h('div');
+  const save = h('button', {type: 'button', class: 'primary'}, 'Save as configuration');
+  save.addEventListener('click', async () => {
+    save.disabled = true;
+    try {
+      const name = [`Sweep ${sweepId}:`, fields.topology, fields.setup, fields.battery, '×', fields.battery_count ?? 1]
+        .filter((part) => part !== undefined).join(' ');
+      const saved = await post('/configurations', {name, ...fields});
+      navigate(`/configurations/${saved.id}`);
+    } catch (error) {
+      clear(status, errorView(error));
+      save.disabled = false;
+    }
+  });
+  const open = point.configuration_id
+    ? h('a', {class: 'button', href: href(`/configurations/${point.configuration_id}`)}, 'Open configuration')
+    : h('a', {class: 'button', href: href('/configurations/new', fields)}, 'Open in the configuration form');
+  clear(panel, h('h3', {}, 'Selected point'), h('div', {class: 'actions'}, open, save), status,
+    simpleTable(['Field', 'Value'], rows));
+  panel.querySelector('.actions .button')?.focus();
+}
+
+/** The front as a table; chooseFront(i) selects its i-th point (the keyboard's way in). */
+function paretoTable(front, chooseFront) {
+  if (!front.length) return h('p', {class: 'hint'}, 'The sweep has no Pareto front.');
+  return simpleTable(['', 'Topology', 'Setup', 'Battery × count', 'Payload capacity (kg)', 'Endurance (min)'],
+    front.map((p, i) => [h('button', {type: 'button', class: 'link', onclick: () => chooseFront(i)}, `Select ${i + 1}`),
+      text(p.topology), text(p.setup), `${text(p.battery)} × ${text(p.battery_count)}`,
+      num(p.payload_capacity_kg, 1), num(p.endurance_min, 1)]), 'Pareto front (keyboard: select a point here)');
+}
+
+function filterControls(points, onChange) {
+  const topologies = [...new Set(points.map((p) => p.topology))].sort();
+  const form = h('form', {class: 'filters', 'aria-label': 'Filter the points'},
+    h('fieldset', {class: 'choices'}, h('legend', {}, 'Topologies'),
+      h('div', {class: 'choice-list'}, topologies.map((t) => checkbox('topology', t, true, {value: t})))),
+    checkbox('feasible', 'Feasible only', true),
+    field('Payload capacity from (kg)', numberInput('min_payload', '')),
+    field('Endurance from (min)', numberInput('min_endurance', '')));
+  const read = () => ({
+    topologies: new Set([...form.querySelectorAll('input[name=topology]:checked')].map((i) => i.value)),
+    feasibleOnly: form.elements.namedItem('feasible').checked,
+    minPayload: Number(form.elements.namedItem('min_payload').value) || -Infinity,
+    minEndurance: Number(form.elements.namedItem('min_endurance').value) || -Infinity,
+  });
+  form.addEventListener('input', () => onChange(read()));
+  form.addEventListener('submit', (event) => event.preventDefault());
+  return {form, read};
+}
+
+function exportLinks(id) {
+  return h('ul', {class: 'exports'}, ['csv', 'parquet'].map((format) => h('li', {},
+    h('a', {class: 'button', href: apiUrl(`/sweeps/${id}/results.${format}`), download: ''},
+      `All points (${format.toUpperCase()})`))));
+}
+
+async function followSweep(container, id, signal) {
+  const status = h('p', {role: 'status'});
+  const bar = h('progress', {max: 1, value: 0, 'aria-label': 'Sweep progress'});
+  const cancel = h('button', {type: 'button', onclick: () => post(`/sweeps/${id}/cancel`).catch((error) =>
+    container.append(errorView(error)))}, 'Cancel sweep');
+  clear(container, section(`Sweep ${id}`, bar, status, h('div', {class: 'actions'}, cancel)));
+  const sweep = await follow(`/sweeps/${id}`, {signal, onUpdate: (job) => {
+    bar.value = job.progress ?? 0;
+    const eta = job.eta_s ? ` · about ${Math.ceil(job.eta_s)} s left` : '';
+    status.textContent = `${job.status} · ${num(100 * (job.progress ?? 0), 0)} %${eta}`;
+  }});
+  cancel.remove();
+  if (!succeeded(sweep)) {
+    container.append(notice('error', `The sweep ${sweep.status}: ${sweep.error ?? 'no reason given'}`));
+    return null;
+  }
+  return status;
+}
+
+/** Feasible points first (the API filters them: far fewer requests); the rest on demand. */
+async function showSweep(container, id, signal) {
+  const status = await followSweep(container, id, signal);
+  if (!status) return;
+  const load = (feasible, limit) => pagedItems(`/sweeps/${id}/results`, {signal, limit,
+    query: {filter: `feasible==${feasible}`}, onProgress: (loaded, all) => {
+      status.textContent = `done · loading points ${loaded} of ${Math.min(all, limit)}`;
+    }});
+  const feasible = await load(true, MAX_POINTS);
+  const results = feasible.items.map(flatten);
+  const front = (await pagedItems(`/sweeps/${id}/pareto`, {signal})).items.map(flatten);
+  let points = [...results, ...front];
+  const describe = (infeasible) => {
+    status.textContent = `done · ${results.length} feasible${infeasible ? ` and ${infeasible} infeasible` : ''} ` +
+      `points shown, ${front.length} on the Pareto front` +
+      (feasible.total > results.length ? ` (the first ${MAX_POINTS} of ${feasible.total} feasible)` : '');
+  };
+  describe(0);
+
+  const chart = chartBox('Payload capacity against endurance, by topology', 'wide');
+  const panel = h('div', {class: 'detail', 'aria-live': 'polite'});
+  const choose = (index) => pointPanel(panel, points[index], id);
+  const draw = () => plotSweep(chart.chart, points, points.length - front.length, filters.read());
+  const filters = filterControls(results, draw);
+  const more = h('button', {type: 'button'}, 'Add the infeasible points');
+  more.addEventListener('click', async () => {
+    more.disabled = true;
+    const infeasible = (await load(false, MAX_POINTS - results.length)).items.map(flatten);
+    points = [...results, ...infeasible, ...front];
+    filters.form.elements.namedItem('feasible').checked = false;
+    describe(infeasible.length);
+    more.remove();
+    draw();
+  });
+  container.append(section('Results', filters.form, h('div', {class: 'actions'}, more), chart, panel,
+    paretoTable(front, (i) => choose(points.length - front.length + i)), exportLinks(id)));
+  const el = await draw();
+  el.on('plotly_click', (event) => {
+    const index = event.points?.[0]?.customdata;
+    if (Number.isInteger(index)) choose(index);
+  });
+}
+
+async function earlierSweeps(signal) {
+  const listing = await get('/sweeps', {per_page: 10}, signal).catch(() => null);
+  if (!listing?.items?.length) return null;
+  return h('details', {}, h('summary', {}, `Earlier sweeps (${listing.total})`),
+    h('ul', {class: 'runs'}, listing.items.map((sweep) => h('li', {},
+      h('a', {href: href('/explorer', {sweep: sweep.id})}, `Sweep ${sweep.id}`),
+      ` — ${sweep.status}, ${sweep.points_total ?? '?'} points`))));
+}
+
+export async function render(root, {query, signal}) {
+  pageHeader(root, 'Design-space explorer', 'Sweep topologies, EPU setups, batteries and ranges; ' +
+    'payload capacity against endurance, with the Pareto front.');
+  const available = await offers('post', '/sweeps');
+  const {setups, batteries} = await loadCatalogue(signal);
+  const message = h('div');
+  const output = h('div');
+  const fieldset = h('fieldset', {class: 'plain', disabled: !available}, sweepControls(setups, batteries),
+    h('div', {class: 'actions'}, h('button', {type: 'submit', class: 'primary'}, 'Run sweep')));
+  const form = h('form', {class: 'sweep-form', novalidate: true}, formAlert(), fieldset);
+  const unavailable = () => {
+    fieldset.disabled = true;
+    clear(message, notice('info', UNAVAILABLE));
+  };
+  root.append(message, section('Sweep', form), output);
+  if (!available) return unavailable();
+  const earlier = await earlierSweeps(signal);
+  if (earlier) form.append(earlier);
+
+  form.addEventListener('submit', async (event) => {
+    event.preventDefault();
+    let status404 = false;
+    const sweep = await submitting(form, () => post('/sweeps', sweepSpec(form), signal).catch((error) => {
+      status404 = error.status === 404;
+      throw error;
+    }));
+    if (status404) return unavailable();
+    if (!sweep) return;
+    replaceQuery('/explorer', {sweep: sweep.id});
+    await showSweep(output, sweep.id, signal).catch((error) => {
+      if (error.name !== 'AbortError') output.append(errorView(error));
+    });
+  });
+  if (query.sweep) await showSweep(output, query.sweep, signal);
+}

@@ -1,0 +1,75 @@
+// The sweep spec form of issue 8: list-valued keys named like the configuration fields
+// (a list, or {start, stop, num}) plus the objectives to optimise.
+import {field, h, select} from './dom.js';
+import {numberInput} from './forms.js';
+import {TOPOLOGIES} from './names.js';
+import {checkbox} from './pages/common.js';
+
+const OBJECTIVES = [
+  ['payload_capacity_kg', 'Payload capacity', 'max'],
+  ['endurance_min', 'Endurance', 'max'],
+  ['total_kg', 'Take-off mass', ''],
+  ['hover_power_w', 'Hover power', ''],
+];
+const SENSES = [['', 'ignore'], ['max', 'maximise'], ['min', 'minimise']];
+const RANGES = [
+  ['battery_count', 'Battery count', '1, 2, 3, 4'],
+  ['payload_kg', 'Payload (kg)', '0:30:16'],
+  ['tilt_deg', 'Tilt (°)', ''],
+  ['arm_length_m', 'Arm length (m)', ''],
+  ['twr', 'Thrust-to-weight ratio', '2'],
+];
+
+/** '1, 2, 4' -> [1, 2, 4]; '0:30:16' -> {start: 0, stop: 30, num: 16}; '' -> undefined.
+ *  What does not parse goes as typed, for the API to refuse at the field. */
+function parseRange(textValue) {
+  const raw = textValue.trim();
+  if (!raw) return undefined;
+  const parts = raw.split(':').map((part) => part.trim());
+  if (parts.length === 3 && parts.every((part) => part !== '' && Number.isFinite(Number(part)))) {
+    const [start, stop, num] = parts.map(Number);
+    return {start, stop, num};
+  }
+  const items = raw.split(/[,\s]+/).filter(Boolean);
+  return items.every((item) => Number.isFinite(Number(item))) ? items.map(Number) : raw;
+}
+
+function choices(name, legend, names, checked) {
+  return h('fieldset', {class: 'choices', dataset: {field: name}}, h('legend', {}, legend),
+    h('div', {class: 'choice-list'}, names.map((value) => checkbox(name, value, checked(value), {value}))),
+    h('p', {class: 'field-error', 'aria-live': 'polite'}));
+}
+
+/** The form's controls (the caller adds the submit button and alert). */
+export function sweepControls(setups, batteries) {
+  return [
+    choices('topology', 'Topologies', TOPOLOGIES, () => true),
+    choices('setup', 'EPU setups', setups.map((s) => s.name),
+      (name) => setups.find((s) => s.name === name)?.characterised),
+    choices('battery', 'Batteries', batteries.map((b) => b.name), () => true),
+    h('p', {class: 'hint'}, 'Each range is a list (1, 2, 4) or start:stop:count (0:30:16); empty ones take ' +
+      'the defaults.'),
+    h('div', {class: 'form-grid'}, RANGES.map(([name, label, value]) => field(label, numberInput(name, value)))),
+    h('fieldset', {class: 'choices'}, h('legend', {}, 'Objectives (Pareto front)'),
+      h('div', {class: 'form-grid'}, OBJECTIVES.map(([key, label, sense]) =>
+        field(label, select({name: `objective:${key}`}, SENSES, sense))))),
+  ];
+}
+
+/** The spec JSON from the form. */
+export function sweepSpec(form) {
+  const spec = {};
+  for (const name of ['topology', 'setup', 'battery']) {
+    spec[name] = [...form.querySelectorAll(`input[name="${name}"]:checked`)].map((input) => input.value);
+  }
+  for (const [name] of RANGES) {
+    const value = parseRange(form.elements.namedItem(name).value);
+    if (value !== undefined) spec[name] = value;
+  }
+  spec.objectives = {};
+  for (const [key] of OBJECTIVES) {
+    const sense = form.elements.namedItem(`objective:${key}`).value;
+    if (sense) spec.objectives[key] = sense;
+  }
+  return spec;
+}

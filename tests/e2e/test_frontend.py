@@ -1,0 +1,419 @@
+"""The browser frontend (frontend/, issue 9) in headless Debian chromium driven by Playwright.
+
+One server for the module: ``create_app`` with the 3-D scene (it mounts the frontend), on a
+free loopback port in a background thread, on a fresh SQLite database. Screenshots go to
+$HEAVYLIFT_SCREENSHOT_DIR when set (the README's), else to a temporary folder.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import random
+import re
+import threading
+import time
+from pathlib import Path
+
+import httpx
+import pytest
+
+from tests.e2e.conftest import free_port
+from tests.e2e.test_scene_browser import CHROMIUM, FLAGS  # the one chromium set-up
+
+SPRAYER = "Spraying X6 (section 4.1)"
+PROTOTYPE = "Prototype X4, one battery"
+
+pytestmark = pytest.mark.skipif(
+    not os.path.exists(CHROMIUM) and not os.environ.get("CI"),
+    reason="Debian chromium is not installed here (.ci/run installs it; CI never skips this)")
+
+
+@pytest.fixture(scope="module")
+def server(tmp_path_factory):
+    """Base URL of the app (API, scene and frontend, as app.main assembles them)."""
+    import uvicorn
+
+    from app.config import Settings
+    from app.main import create_app
+
+    database = tmp_path_factory.mktemp("frontend") / "frontend.db"
+    app = create_app(Settings(database_url=f"sqlite:///{database}", scene=True))
+    port = free_port()
+    config = uvicorn.Config(app, host="127.0.0.1", port=port, log_level="warning")
+    uvicorn_server = uvicorn.Server(config)
+    thread = threading.Thread(target=uvicorn_server.run, daemon=True)
+    thread.start()
+    deadline = time.monotonic() + 60
+    while not uvicorn_server.started:
+        if not thread.is_alive() or time.monotonic() > deadline:
+            raise RuntimeError("the frontend test server did not start")
+        time.sleep(0.05)
+    yield f"http://127.0.0.1:{port}"
+    uvicorn_server.should_exit = True
+    thread.join(timeout=20)
+
+
+@pytest.fixture(scope="module")
+def browser():
+    from playwright.sync_api import sync_playwright
+
+    with sync_playwright() as p:
+        launched = p.chromium.launch(executable_path=CHROMIUM, args=FLAGS)
+        yield launched
+        launched.close()
+
+
+@pytest.fixture(scope="module")
+def shots(tmp_path_factory) -> Path:
+    folder = os.environ.get("HEAVYLIFT_SCREENSHOT_DIR")
+    path = Path(folder) if folder else tmp_path_factory.mktemp("screenshots")
+    path.mkdir(parents=True, exist_ok=True)
+    return path
+
+
+class Watched:
+    """A page whose console errors, uncaught exceptions and failed requests are recorded."""
+
+    def __init__(self, browser, base, viewport=(1280, 800)):
+        self.base = base
+        self.page = browser.new_page(viewport={"width": viewport[0], "height": viewport[1]},
+                                     accept_downloads=True)
+        self.problems: list[str] = []
+        note = self.problems.append
+        self.page.on("console", lambda m: note(f"console: {m.text}") if m.type == "error" else None)
+        self.page.on("pageerror", lambda e: note(f"exception: {e}"))
+        self.page.on("requestfailed", lambda r: note(f"failed: {r.url} {r.failure}"))
+
+    def open(self, route: str):
+        """Go to a client route and wait until the page has loaded what it loads on arrival."""
+        self.page.goto(f"{self.base}/#/{route}")
+        self.page.locator(f'.page[data-ready][data-route="#/{route}"]').wait_for(timeout=60_000)
+        return self.page
+
+    def unexpected(self, *allowed: str) -> list[str]:
+        """Problems except the console lines naming an expected HTTP status (e.g. '422')."""
+        return [p for p in self.problems
+                if not any(f"status of {status}" in p for status in allowed)]
+
+
+@pytest.fixture
+def watched(browser, server):
+    pages = []
+
+    def make(viewport=(1280, 800)):
+        pages.append(Watched(browser, server, viewport))
+        return pages[-1]
+
+    yield make
+    for w in pages:
+        w.page.close()
+
+
+def configuration_id(server, name):
+    items = httpx.get(f"{server}/api/v1/configurations", params={"q": name}).json()["items"]
+    return next(c["id"] for c in items if c["name"] == name)
+
+
+def wait_for_scene(page, name):
+    """The embedded viser scene has loaded and shows `name` (no request left in flight)."""
+    page.frame_locator("iframe.scene").get_by_text(name, exact=True).first.wait_for(timeout=60_000)
+
+
+def wait_for_plots(page, count, timeout=30_000):
+    page.wait_for_function(f"document.querySelectorAll('.js-plotly-plot').length >= {count}",
+                           timeout=timeout)
+
+
+def test_every_page_loads_cleanly(watched, server, shots):
+    sprayer = configuration_id(server, SPRAYER)
+    prototype = configuration_id(server, PROTOTYPE)
+    w = watched()
+    page = w.open("catalogue")
+    wait_for_plots(page, 4)
+    page.get_by_text("Table 2", exact=True).first.wait_for()  # a value's source
+    page.get_by_role("button", name="Maxamps 22Ah").click()
+    page.get_by_text("Maxamps 22Ah: values and sources").wait_for()
+    page.screenshot(path=shots / "catalogue.png", full_page=True)
+
+    page = w.open("configurations")
+    page.get_by_role("cell", name="42.0").first.wait_for()  # evaluations arrived
+    page.screenshot(path=shots / "configurations.png", full_page=True)
+
+    page = w.open("configurations/new")
+    page.get_by_role("button", name="Create configuration").wait_for()
+
+    page = w.open(f"configurations/{sprayer}")
+    wait_for_plots(page, 1)
+    page.get_by_text("42.0 kg").first.wait_for()
+    wait_for_scene(page, SPRAYER)
+    page.screenshot(path=shots / "configuration.png", full_page=True)
+
+    page = w.open("explorer")
+    page.get_by_role("heading", name="Design-space explorer").wait_for()
+    page.get_by_role("button", name="Run sweep").wait_for()
+
+    page = w.open(f"compare?ids={prototype},{sprayer}")
+    page.locator("table.compare td.diff").first.wait_for()
+    wait_for_plots(page, 1)
+    page.screenshot(path=shots / "compare.png", full_page=True)
+
+    page = w.open(f"missions?configuration={sprayer}")
+    page.get_by_role("button", name="Run mission").wait_for()
+    page = w.open("no-such-page")
+    page.get_by_role("heading", name="Page not found").wait_for()
+    page.wait_for_load_state("networkidle")
+    assert w.unexpected() == []
+
+    tablet = watched(viewport=(820, 1180))  # an iPad Air in portrait
+    page = tablet.open(f"configurations/{sprayer}")
+    wait_for_plots(page, 1)
+    wait_for_scene(page, SPRAYER)
+    width = page.evaluate("document.documentElement.scrollWidth")
+    page.screenshot(path=shots / "configuration-tablet.png", full_page=True)
+    assert width <= 820, "the page scrolls sideways on a tablet"
+    assert tablet.unexpected() == []
+
+
+def test_create_through_the_form_with_the_api_error_at_the_field(watched, server):
+    w = watched()
+    page = w.open("configurations/new")
+    page.get_by_label("Name").fill("E2E sprayer")
+    page.get_by_label("Topology").select_option("X6")
+    page.get_by_label("EPU setup").select_option("Setup 4")
+    page.get_by_label("Battery", exact=True).select_option("Maxamps 22Ah")
+    count = page.get_by_label("Battery count")
+    count.fill("0")
+    page.get_by_role("button", name="Create configuration").click()
+    error = page.locator("[data-field=battery_count] .field-error")
+    error.get_by_text("must be at least 1").wait_for()  # the API's words, under the field
+    assert count.get_attribute("aria-invalid") == "true"
+    assert re.search(r"/configurations/new$", page.url)
+
+    count.fill("2")
+    page.get_by_label("Payload (kg)").fill("15")
+    page.get_by_role("button", name="Create configuration").click()
+    page.wait_for_url(re.compile(r"#/configurations/\d+$"))
+    new_id = int(page.url.rsplit("/", 1)[1])
+    evaluation = httpx.get(f"{server}/api/v1/configurations/{new_id}/evaluation").json()
+    card = page.locator(".card", has_text="Take-off mass").first
+    card.get_by_text(f"{evaluation['mass']['total_kg']:.1f} kg").wait_for()
+    page.locator(".card", has_text="Endurance").get_by_text(
+        f"{evaluation['energy']['endurance_min']:.1f} min").wait_for()
+    wait_for_plots(page, 1)  # the mass budget (an X6 has a 1-D force polytope: no mesh)
+    wait_for_scene(page, "E2E sprayer")
+    for label, suffix in (("PX4 parameters", ".params"), ("Data sheet (PDF)", ".pdf")):
+        with page.expect_download() as download:
+            page.get_by_role("link", name=label).click()
+        assert download.value.suggested_filename.endswith(suffix)
+        assert Path(download.value.path()).stat().st_size > 100
+    assert w.unexpected("422") == []
+
+
+def test_import_a_thrust_stand_csv_from_the_catalogue(watched, tmp_path):
+    from tests.importers.stand_files import stand_csv
+
+    csv = tmp_path / "stand.csv"
+    csv.write_bytes(stand_csv())
+    w = watched()
+    page = w.open("catalogue")
+    wait_for_plots(page, 4)
+    page.get_by_text("Import a thrust-stand CSV").click()
+    page.get_by_label("Thrust-stand CSV (RCbenchmark / Tyto)").set_input_files(csv)
+    page.get_by_label("Name", exact=True).fill("P80 + G32 (browser stand)")
+    page.get_by_role("button", name="Import").click()
+    diameter = page.get_by_label("Propeller diameter (in)")
+    error = page.locator("[data-field=propeller_diameter_in] .field-error")
+    error.get_by_text("diameter").wait_for()  # the API names propeller_diameter_m: the alias
+    assert diameter.get_attribute("aria-invalid") == "true"
+    diameter.fill("32")
+    page.get_by_role("button", name="Import").click()
+    page.get_by_text(re.compile(r"Imported “P80 \+ G32 \(browser stand\)”")).wait_for()
+    page.get_by_role("heading", name="P80 + G32 (browser stand)").wait_for()
+    page.wait_for_function("""() => [...document.querySelectorAll('.js-plotly-plot')]
+        .filter((el) => el.data.some((t) => t.name === 'measured')).length >= 4""")
+    assert w.unexpected("422") == []
+
+
+def test_compare_two_configurations(watched, server):
+    w = watched()
+    page = w.open("configurations")
+    page.get_by_role("cell", name="42.0").first.wait_for()
+    page.get_by_label(f"Compare {PROTOTYPE}").check()
+    page.get_by_label(f"Compare {SPRAYER}").check()
+    page.get_by_role("button", name="Compare selected (2)").click()
+    page.wait_for_url(re.compile(r"#/compare\?ids="))
+    table = page.locator("table.compare")
+    topology = table.locator("tr", has=page.get_by_role("rowheader", name="Topology", exact=True))
+    assert "differs" in topology.get_attribute("class")
+    assert "X6" in topology.locator("td.diff").inner_text()
+    twr = table.locator("tr", has=page.get_by_role("rowheader", name="Thrust-to-weight ratio"))
+    assert twr.get_attribute("class") == "same"
+    page.get_by_label("Show only the rows that differ").check()
+    assert not twr.is_visible() and topology.is_visible()
+    assert w.unexpected() == []
+
+
+def test_fly_the_preset_mission_and_see_its_plots(watched, server, shots):
+    sprayer = configuration_id(server, SPRAYER)
+    w = watched()
+    page = w.open(f"missions?configuration={sprayer}")
+    assert page.get_by_label("Mission preset").input_value() == "paper-spraying-x6"
+    page.get_by_role("button", name="Run mission").click()
+    page.get_by_text(re.compile(r"^Completes in \d+ sortie")).wait_for(timeout=90_000)
+    wait_for_plots(page, 5)  # trajectory, throttle per rotor, power, state of charge, payload
+    for title in ("Throttle per rotor", "Electrical power", "State of charge", "Payload mass"):
+        page.get_by_text(title, exact=True).wait_for()
+    rotors = page.evaluate("""() => [...document.querySelectorAll('.js-plotly-plot')]
+        .find((el) => el.closest('figure').textContent.startsWith('Throttle per rotor'))
+        .data.length""")
+    assert rotors == 6
+    readout = page.locator("output.readout")
+    start = readout.inner_text()
+    page.get_by_label("Playback time").press("End")
+    page.wait_for_function("(text) => document.querySelector('output.readout').value !== text",
+                           arg=start)
+    wait_for_scene(page, SPRAYER)
+    page.screenshot(path=shots / "missions.png", full_page=True)
+    assert w.unexpected() == []
+
+
+def test_explorer_without_the_sweep_api_says_so(watched, server):
+    offered = "/api/v1/sweeps" in httpx.get(f"{server}/openapi.json").json()["paths"]
+    w = watched()
+    page = w.open("explorer")
+    if offered:  # issue 8 has landed: the real form runs
+        page.get_by_role("button", name="Run sweep").wait_for()
+        assert page.get_by_role("button", name="Run sweep").is_enabled()
+    else:
+        page.get_by_text("Design-space sweeps are not available on this server yet").wait_for()
+        assert page.get_by_role("button", name="Run sweep").is_disabled()
+    page.wait_for_load_state("networkidle")
+    assert w.unexpected() == []
+
+
+# --- The explorer against the contract of issue 8, with the sweep endpoints mocked in the
+# browser: 100,000 points in WebGL, the Pareto front, a click opening a configuration.
+
+POINTS = 100_000
+PER_PAGE = 500  # the API's largest page (app/api/paging.py)
+TOPOLOGIES = ["X4", "X6", "X8", "PTX6"]
+
+
+def synthetic_sweep(seed=9):
+    """Points shaped like app/sweeps/points.py: index, configuration fields, feasible, metrics."""
+    rng = random.Random(seed)
+    points = []
+    for i in range(POINTS):
+        endurance = rng.uniform(2, 40)
+        points.append({
+            "index": i, "topology": TOPOLOGIES[i % 4], "setup": f"Setup {1 + i % 6}",
+            "battery": "Maxamps 22Ah", "battery_count": 1 + i % 4, "payload_kg": float(i % 31),
+            "feasible": i % 10 != 0, "endurance_min": round(endurance, 3),
+            "payload_capacity_kg": round(rng.uniform(0, 1) * (45 - endurance), 3),
+            "total_kg": round(rng.uniform(15, 60), 3),
+            "hover_power_w": round(rng.uniform(1e3, 8e3), 1)})
+    pareto = [{**points[0], "index": POINTS + k, "topology": TOPOLOGIES[k % 4], "feasible": True,
+               "endurance_min": 5.0 + 4 * k, "payload_capacity_kg": 46.0 - 4 * k,
+               "payload_kg": float(k)} for k in range(8)]  # above every point
+    return points, pareto
+
+
+def mock_sweeps(page):
+    """The sweep endpoints of issue 8 answered in the browser (app/api/routes/sweeps.py shapes)."""
+    points, pareto = synthetic_sweep()
+    posted = []
+    sweep = {"id": 7, "status": "done", "points_total": POINTS, "points_done": POINTS,
+             "progress": 1.0, "eta_s": None, "error": None,
+             "summary": {"points": POINTS, "feasible": POINTS * 9 // 10}}
+
+    def openapi(route):
+        document = route.fetch().json()
+        paged = {"parameters": [{"name": "per_page", "in": "query",
+                                 "schema": {"type": "integer", "maximum": PER_PAGE}}]}
+        document["paths"].update({
+            "/api/v1/sweeps": {"post": {}, "get": paged}, "/api/v1/sweeps/{sweep_id}": {"get": {}},
+            "/api/v1/sweeps/{sweep_id}/results": {"get": paged},
+            "/api/v1/sweeps/{sweep_id}/pareto": {"get": paged}})
+        route.fulfill(json=document)
+
+    def listing(items, url):
+        number, size = int(url.params.get("page", 1)), int(url.params.get("per_page", 50))
+        return {"items": items[(number - 1) * size: number * size], "total": len(items),
+                "page": number, "per_page": size}
+
+    def sweeps(route):
+        url = httpx.URL(route.request.url)
+        if route.request.method == "POST":
+            posted.append(json.loads(route.request.post_data))
+            return route.fulfill(status=202, json={**sweep, "status": "queued", "points_done": 0,
+                                                   "progress": 0.0})
+        if url.path.endswith("/results"):
+            which = url.params.get("filter")
+            wanted = {"feasible==true": True, "feasible==false": False}.get(which)
+            rows = points if wanted is None else [p for p in points if p["feasible"] is wanted]
+            return route.fulfill(json=listing(rows, url))
+        if url.path.endswith("/pareto"):
+            return route.fulfill(json=listing(pareto, url))
+        if url.path.endswith("/sweeps"):
+            return route.fulfill(json=listing([sweep] if posted else [], url))
+        return route.fulfill(json=sweep)
+
+    page.route("**/openapi.json", openapi)
+    page.route(re.compile(r".*/api/v1/sweeps.*"), sweeps)
+    return posted, pareto
+
+
+def test_explorer_plots_100000_points_and_a_click_opens_a_configuration(watched, shots):
+    w = watched()
+    posted, pareto = mock_sweeps(w.page)
+    page = w.open("explorer")
+    page.get_by_label("Payload (kg)").fill("0:30:31")
+    page.get_by_role("button", name="Run sweep").click()
+    shown = re.compile(r"90000 feasible points shown, 8 on the Pareto front")
+    page.get_by_text(shown).wait_for(timeout=60_000)
+    wait_for_plots(page, 1)
+    spec = posted[0]
+    assert spec["payload_kg"] == {"start": 0, "stop": 30, "num": 31}
+    assert spec["battery_count"] == [1, 2, 3, 4] and "X6" in spec["topology"]
+    assert spec["objectives"] == {"payload_capacity_kg": "max", "endurance_min": "max"}
+
+    chart = ".chart-box.wide .js-plotly-plot"
+    drawn = f"""() => document.querySelector('{chart}').data
+        .map((t) => [t.name, t.type, t.x.length])"""
+    assert sum(n for _, kind, n in page.evaluate(drawn) if kind == "scattergl") == POINTS * 9 // 10
+    page.get_by_role("button", name="Add the infeasible points").click()
+    page.get_by_text(re.compile(r"and 10000 infeasible points shown")).wait_for(timeout=60_000)
+    page.wait_for_function(f"""() => document.querySelector('{chart}').data
+        .filter((t) => t.type === 'scattergl').reduce((n, t) => n + t.x.length, 0) === {POINTS}""")
+    assert ["Pareto front", "scatter", 8] in page.evaluate(drawn)
+    # Interactive: a zoom redraws the 100,000 WebGL points.
+    zoom_ms = page.evaluate(f"""async () => {{
+        const started = performance.now();
+        await Plotly.relayout(document.querySelector('{chart}'), {{'xaxis.range': [10, 20]}});
+        await new Promise((done) => requestAnimationFrame(() => requestAnimationFrame(done)));
+        return performance.now() - started; }}""")
+    print(f"zoom over {POINTS} points, to the second frame: {zoom_ms:.0f} ms")
+    assert zoom_ms < 5000
+    page.evaluate(f"Plotly.relayout(document.querySelector('{chart}'), 'xaxis.autorange', true)")
+    page.screenshot(path=shots / "explorer.png", full_page=True)
+
+    page.get_by_role("button", name="Select 1", exact=True).press("Enter")  # the keyboard's way
+    page.get_by_role("heading", name="Selected point").wait_for()
+    page.locator(chart).scroll_into_view_if_needed()
+    x, y = page.evaluate(f"""() => {{ const gd = document.querySelector('{chart}');
+        const layout = gd._fullLayout, box = gd.getBoundingClientRect();
+        const front = gd._fullData.find((t) => t.name === 'Pareto front');
+        const i = front.customdata.indexOf(front.customdata.slice().sort((a, b) => a - b)[3]);
+        return [box.left + layout.xaxis._offset + layout.xaxis.l2p(front.x[i]),
+                box.top + layout.yaxis._offset + layout.yaxis.l2p(front.y[i])]; }}""")
+    page.mouse.move(x, y)
+    page.mouse.click(x, y)  # the mouse's way: a click on the fourth point of the front
+    row = page.locator(".detail tr", has=page.get_by_role("rowheader", name="endurance_min"))
+    endurance = row.locator("td")
+    endurance.get_by_text(f"{pareto[3]['endurance_min']:g}", exact=True).wait_for()
+    page.get_by_role("link", name="Open in the configuration form").click()
+    page.wait_for_url(re.compile(r"#/configurations/new\?"))
+    assert page.get_by_label("Topology").input_value() == pareto[3]["topology"]
+    assert page.get_by_label("Payload (kg)").input_value() == "3"
+    assert w.unexpected() == []

@@ -14,7 +14,7 @@ from dataclasses import asdict, replace
 import sys
 from pathlib import Path
 
-from app import __version__, cli_exports, cli_render
+from app import __version__, cli_exports, cli_render, cli_sweeps
 from app.catalogue import ConfigurationSpec, build_configuration, load_catalogue
 from app.catalogue.reproduce import reproduce_prototype, reproduce_table7
 from app.physics.errors import DomainError
@@ -100,6 +100,7 @@ def _parser() -> argparse.ArgumentParser:
     db.add_argument("revision", nargs="?", help="target revision (upgrade: head, downgrade: -1)")
     db.add_argument("--database-url")
     cli_exports.add_commands(commands)
+    cli_sweeps.add_commands(commands)
     return parser
 
 
@@ -235,6 +236,8 @@ def main(argv: list[str] | None = None) -> int:
         catalogue = load_catalogue()
         if args.command in cli_exports.COMMANDS:
             return cli_exports.run(args, catalogue)
+        if args.command in cli_sweeps.COMMANDS:
+            return cli_sweeps.run(args, catalogue)
         if args.command in ("evaluate", "polytope", "failures"):
             configuration = build_configuration(_spec(args, catalogue), catalogue)
             result = evaluate(configuration).to_dict()

@@ -22,11 +22,13 @@ from app.api.routes import (
     missions,
     models,
     scene,
+    sweeps,
 )
 from app.catalogue.loader import load_catalogue
 from app.config import Settings
 from app.frontend_app import mount_frontend
 from app.missions import MissionRunner
+from app.sweeps.runner import SweepRunner
 from app.scene_wiring import start_scene
 from app.storage import migrate
 from app.storage.database import make_engine, session_factory
@@ -56,7 +58,10 @@ def create_app(settings: Settings | None = None) -> FastAPI:
             log.info("seeded %d catalogue entries", len(added))
         app.state.scene = start_scene(app.state.sessions) if settings.scene else None
         app.state.missions = MissionRunner(app.state.sessions)
+        app.state.sweeps = SweepRunner(app.state.sessions)
+        app.state.sweeps.resume_unfinished()  # a killed server's sweeps go on where they stopped
         yield
+        app.state.sweeps.shutdown()
         app.state.missions.shutdown()
         if app.state.scene is not None:
             app.state.scene.stop()
@@ -70,7 +75,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     app.state.scene = None
     problems.install(app)
     for module in (health, epu_setups, batteries, configurations, evaluate, models, missions,
-                   exports, imports):
+                   exports, imports, sweeps):
         app.include_router(module.router, prefix=API_PREFIX)
     app.include_router(scene.router)
     mount_frontend(app)

@@ -16,6 +16,7 @@ from sqlalchemy import (
     Double,
     ForeignKey,
     Integer,
+    LargeBinary,
     MetaData,
     String,
     Text,
@@ -153,6 +154,8 @@ class SweepRow(Versioned, Base):
     points_total: Mapped[int] = mapped_column(Integer, default=0)
     points_done: Mapped[int] = mapped_column(Integer, default=0)
     summary: Mapped[dict[str, Any] | None]
+    claimed_by: Mapped[str | None] = mapped_column(String(120))  # the runner holding it
+    heartbeat_at: Mapped[datetime | None] = mapped_column(DateTime(timezone=True))
 
 
 class SweepChunkRow(Base):
@@ -167,6 +170,7 @@ class SweepChunkRow(Base):
     start: Mapped[int] = mapped_column(Integer)
     stop: Mapped[int] = mapped_column(Integer)
     results: Mapped[dict[str, Any]] = mapped_column(default=dict)
+    data: Mapped[bytes | None] = mapped_column(LargeBinary)  # compressed metric columns
 
 
 class SeededEntryRow(Base):

@@ -1,0 +1,189 @@
+"""/api/v1/sweeps: design-space sweeps run in the background (app.sweeps).
+
+POST /sweeps validates the spec (422 naming the field, before any work) and queues it;
+GET /sweeps/{id} gives status, progress, ETA and summary; /results pages, filters and
+sorts the stored points across chunks; /pareto the front over the spec's objectives;
+/results.csv and /results.parquet stream them; /cancel stops it. The Figures 14-16
+report is GET /sweeps/report/mass-distribution (JSON, SVG or PNG).
+"""
+
+from __future__ import annotations
+
+import tempfile
+from datetime import UTC, datetime
+from typing import Annotated, Any, Literal
+
+from fastapi import APIRouter, BackgroundTasks, Body, Query, Request, Response
+from fastapi.responses import StreamingResponse
+from pydantic import BaseModel
+from sqlalchemy import func, select
+
+from app.api.deps import CatalogueDep, SessionDep, Writer
+from app.api.paging import PagingDep, RowId
+from app.api.responses import DataJSONResponse
+from app.api.schemas.common import PROBLEMS, PageOut
+from app.storage.catalogue_db import DatabaseCatalogue
+from app.storage.models import SweepRow
+from app.sweeps import export, query, report, store
+from app.sweeps.aggregate import Aggregate
+from app.sweeps.plan import SweepPlan, plan_sweep
+from app.sweeps.points import as_points
+from app.sweeps.runner import SweepRunner
+from app.sweeps.spec import SweepSpec
+
+router = APIRouter(prefix="/sweeps", tags=["sweeps"], responses=PROBLEMS)
+FilterQuery = Annotated[list[str] | None, Query(alias="filter", max_length=20,
+                                                description="column op value, e.g. payload_capacity_kg>=20")]
+EXAMPLE = {"topology": ["X4", "X6", "X8"], "setup": ["Setup 2", "Setup 4", "Setup 6"],
+           "battery_count": [1, 2, 3], "payload_kg": {"start": 0, "stop": 40, "num": 41},
+           "objectives": {"payload_capacity_kg": "max", "endurance_min": "max"}}
+
+
+class SweepRead(BaseModel):
+    id: int
+    status: str  # queued, running, done, failed, cancelled
+    points_total: int
+    points_done: int
+    progress: float  # points_done / points_total
+    eta_s: float | None
+    rate_points_per_s: float | None
+    error: str | None
+    spec: dict
+    summary: dict | None
+    created_at: datetime | None
+    updated_at: datetime | None
+
+
+def runner(request: Request) -> SweepRunner:
+    """The app's runner (app.state.sweeps; made on first use if the app has none)."""
+    state = request.app.state
+    if getattr(state, "sweeps", None) is None:
+        state.sweeps = SweepRunner(state.sessions)
+    return state.sweeps
+
+
+def read(row: SweepRow) -> SweepRead:
+    summary = row.summary or {}
+    eta = summary.get("eta_s")
+    if eta is not None and row.status == "running" and row.updated_at is not None:
+        updated = row.updated_at if row.updated_at.tzinfo else row.updated_at.replace(tzinfo=UTC)
+        eta = max(0.0, eta - (datetime.now(UTC) - updated).total_seconds())
+    return SweepRead(id=row.id, status=row.status, points_total=row.points_total,
+                     points_done=row.points_done, progress=row.points_done / max(row.points_total, 1),
+                     eta_s=eta if row.status in store.UNFINISHED else None,
+                     rate_points_per_s=summary.get("rate_points_per_s"), error=summary.get("error"),
+                     spec=row.spec, summary=summary, created_at=row.created_at, updated_at=row.updated_at)
+
+
+def _plan(session, sweep_id: int) -> SweepPlan:
+    row = store.get(session, sweep_id)
+    return plan_sweep(SweepSpec.from_mapping(row.spec), DatabaseCatalogue(session))
+
+
+@router.get("/report/mass-distribution", summary="Figures 14-16: mass distribution per EPU setup",
+            response_model=None)
+def mass_distribution(
+    catalogue: CatalogueDep,
+    format: Literal["json", "svg", "png"] = "json",
+    setup: Annotated[list[str] | None, Query(max_length=8, description="default: Setup 2, 4, 6")] = None,
+    topology: Annotated[list[str] | None, Query(max_length=10, description="default: X4, X6, X8")] = None,
+    family: Annotated[str, Query(max_length=60)] = "Maxamps",
+    twr: Annotated[float, Query(ge=1.0, le=10.0)] = 2.0,
+):
+    data = report.mass_distribution(catalogue, setup or report.FIGURE_SETUPS,
+                                    topology or report.FIGURE_TOPOLOGIES, family=family, twr=twr)
+    if format == "json":
+        return DataJSONResponse(data)
+    media = {"svg": "image/svg+xml", "png": "image/png"}[format]
+    return Response(report.render(data, format), media_type=media)
+
+
+@router.post("", status_code=202, response_model=SweepRead, dependencies=[Writer],
+             summary="Start a sweep (validated now, computed in the background)")
+def create_sweep(request: Request, session: SessionDep, background: BackgroundTasks,
+                 spec: Annotated[dict[str, Any], Body(examples=[EXAMPLE])]):
+    sweeps = runner(request)
+    sweep_id = sweeps.create(session, spec)
+    # Background tasks run after the response, so after this request's transaction commits.
+    background.add_task(sweeps.submit, sweep_id)
+    return read(store.get(session, sweep_id))
+
+
+@router.get("", response_model=PageOut[SweepRead], summary="Sweeps, newest first")
+def list_sweeps(session: SessionDep, paging: PagingDep):
+    total = session.scalar(select(func.count()).select_from(SweepRow))
+    rows = session.scalars(select(SweepRow).order_by(SweepRow.id.desc())
+                           .offset((paging.page - 1) * paging.per_page).limit(paging.per_page))
+    return PageOut(items=[read(r) for r in rows], total=total, page=paging.page, per_page=paging.per_page)
+
+
+@router.get("/{sweep_id}", response_model=SweepRead, summary="Status, progress, ETA and summary")
+def get_sweep(sweep_id: RowId, session: SessionDep):
+    return read(store.get(session, sweep_id))
+
+
+@router.post("/{sweep_id}/cancel", response_model=SweepRead, dependencies=[Writer],
+             summary="Cancel a queued or running sweep (its stored chunks stay)")
+def cancel_sweep(sweep_id: RowId, request: Request, session: SessionDep):
+    store.cancel(session, sweep_id)
+    runner(request).cancel(sweep_id)
+    session.expire_all()
+    return read(store.get(session, sweep_id))
+
+
+@router.get("/{sweep_id}/results", summary="Stored points: paginated, filterable, sortable")
+def sweep_results(sweep_id: RowId, session: SessionDep, paging: PagingDep, filters: FilterQuery = None):
+    plan = _plan(session, sweep_id)
+    conditions = query.parse_filters(filters or [], plan)
+    offset = (paging.page - 1) * paging.per_page
+    total, items = query.page(session, sweep_id, plan, conditions, query.sort_key(paging.sort, plan),
+                              offset, paging.per_page)
+    return DataJSONResponse({"items": items, "total": total, "page": paging.page, "per_page": paging.per_page})
+
+
+@router.get("/{sweep_id}/pareto", summary="The Pareto front of the stored points")
+def sweep_pareto(sweep_id: RowId, session: SessionDep, paging: PagingDep):
+    plan = _plan(session, sweep_id)
+    aggregate = Aggregate(plan)
+    for index, start, stop, results in store.chunk_summaries(session, sweep_id):
+        if results.get("digest") == plan.digest:
+            aggregate.add(index, start, stop, results)
+    front = aggregate.front.rows
+    offset = (paging.page - 1) * paging.per_page
+    points = as_points(plan, front.take(slice(offset, offset + paging.per_page)))
+    return DataJSONResponse({"items": points, "total": len(front), "page": paging.page,
+                             "per_page": paging.per_page, "objectives": dict(plan.spec.objectives),
+                             "complete": store.get(session, sweep_id).status == "done"})
+
+
+@router.get("/{sweep_id}/results.csv", summary="Stored points as CSV (streamed by chunks)",
+            response_class=StreamingResponse)
+def sweep_csv(sweep_id: RowId, request: Request, session: SessionDep, filters: FilterQuery = None):
+    plan = _plan(session, sweep_id)
+    conditions = query.parse_filters(filters or [], plan)
+    sessions = request.app.state.sessions
+
+    def stream():
+        with sessions() as own:  # the request's session ends before the body is sent
+            yield from export.csv_stream(own, sweep_id, plan, conditions)
+
+    return StreamingResponse(stream(), media_type=export.FORMATS["csv"],
+                             headers={"Content-Disposition": f'attachment; filename="sweep-{sweep_id}.csv"'})
+
+
+@router.get("/{sweep_id}/results.parquet", summary="Stored points as Parquet (a row group per chunk)",
+            response_class=StreamingResponse)
+def sweep_parquet(sweep_id: RowId, session: SessionDep, filters: FilterQuery = None):
+    plan = _plan(session, sweep_id)
+    conditions = query.parse_filters(filters or [], plan)
+    spool = tempfile.SpooledTemporaryFile(max_size=32 * 2**20)  # noqa: SIM115 - closed by stream()
+    export.write_parquet(session, sweep_id, plan, conditions, spool)
+    spool.seek(0)
+
+    def stream():
+        with spool:
+            while block := spool.read(2**20):
+                yield block
+
+    return StreamingResponse(stream(), media_type=export.FORMATS["parquet"],
+                             headers={"Content-Disposition": f'attachment; filename="sweep-{sweep_id}.parquet"'})

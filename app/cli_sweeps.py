@@ -1,0 +1,208 @@
+"""``heavylift sweep SPEC.json`` and ``heavylift report mass-distribution``: wired into
+app.cli by :func:`add_commands` (parser) and :func:`run` (dispatch, inside its error
+handling).
+
+A sweep is stored in ``--database-url`` (resumable with ``--resume ID`` after a kill) or
+in a temporary database that goes with the process. Progress goes to stderr, the summary
+to stdout; with ``--json`` the summary is ``{points, feasible, pareto}``.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import json
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+COMMANDS = ("sweep", "report")
+_CONFIGURATION = ("topology", "tilt_deg", "arm_length_m", "setup", "battery", "battery_count",
+                  "payload_kg", "twr")
+
+
+def add_commands(subparsers) -> None:
+    """Add ``sweep`` and ``report`` to heavylift's sub-command parsers."""
+    sweep = subparsers.add_parser("sweep", help="sweep a design space: feasible set, Pareto front, top-k")
+    sweep.add_argument("spec", nargs="?", help="JSON sweep spec (axes, objectives, optional mission)")
+    sweep.add_argument("--scheduler", help="Dask scheduler tcp://HOST:PORT "
+                       "(default: HEAVYLIFT_DASK_SCHEDULER, else this machine)")
+    sweep.add_argument("--workers", type=int, help="local processes (default: one per CPU for "
+                       "large sweeps; 1: this process only)")
+    sweep.add_argument("--database-url", help="store the sweep there (default: a temporary database)")
+    sweep.add_argument("--resume", type=int, metavar="ID", help="resume stored sweep ID (needs --database-url)")
+    sweep.add_argument("--output", "-o", help="also write every point to FILE.csv or FILE.parquet")
+    sweep.add_argument("--json", action="store_true", help="print {points, feasible, pareto} as JSON")
+    sweep.add_argument("--quiet", action="store_true", help="no progress bar")
+
+    rep = subparsers.add_parser("report", help="built-in reports of the paper's design space")
+    rep.add_argument("what", choices=("mass-distribution",),
+                     help="Figures 14-16: mass distribution per EPU setup over battery capacity")
+    rep.add_argument("--output", "-o", help="write FILE.svg, FILE.png or FILE.json")
+    rep.add_argument("--json", action="store_true", help="print the data as JSON")
+
+
+def run(args, catalogue) -> int:
+    """Run ``sweep`` or ``report``; DomainError and app.cli.CliError propagate to app.cli.main."""
+    if args.command == "report":
+        return _report(args, catalogue)
+    return _sweep(args, catalogue)
+
+
+def _sweep(args, catalogue) -> int:
+    from app.cli import CliError, _read_json
+    from app.storage.catalogue_db import DatabaseCatalogue
+    from app.storage.errors import NotFoundError
+    from app.sweeps import export, store
+    from app.sweeps.plan import plan_sweep
+    from app.sweeps.runner import SweepRunner
+    from app.sweeps.spec import SweepSpec
+
+    if args.resume is None and not args.spec:
+        raise CliError("spec: give a sweep spec file, or --resume ID")
+    if args.resume is not None and not args.database_url:
+        raise CliError("resume: a stored sweep needs --database-url")
+    values = _read_json(args.spec) if args.resume is None else None
+    sweep_id = args.resume
+    with _database(args.database_url, catalogue) as sessions:
+        runner = SweepRunner(sessions, scheduler=args.scheduler, workers=args.workers, adopt=False)
+        try:
+            with sessions.begin() as session:
+                sweep_id = args.resume if values is None else runner.create(session, values)
+                row = store.get(session, sweep_id)
+            print(f"sweep {sweep_id}: {row.points_total:,} points, {row.points_done:,} stored",
+                  file=sys.stderr)
+            bar = None if args.quiet else ProgressBar(sys.stderr)
+            try:
+                status = runner.run(sweep_id, on_progress=bar)
+            finally:
+                if bar is not None:
+                    bar.close()
+        except NotFoundError:
+            raise CliError(f"resume: no sweep {args.resume} in that database") from None
+        except KeyboardInterrupt:
+            print(f"\ninterrupted: resume with --resume {sweep_id} --database-url URL", file=sys.stderr)
+            return 130
+        finally:
+            runner.shutdown()
+        if status is None:
+            raise CliError(f"resume: sweep {sweep_id} is running in another process")
+        with sessions() as session:
+            row = store.get(session, sweep_id)
+            if row.status != "done":
+                print(f"heavylift: sweep {sweep_id} {row.status}: {(row.summary or {}).get('error', '')}",
+                      file=sys.stderr)
+                return 1
+            if args.output:
+                plan = plan_sweep(SweepSpec.from_mapping(row.spec), DatabaseCatalogue(session))
+                export.write_file(session, sweep_id, plan, args.output)
+        summary = row.summary
+    if args.json:
+        print(json.dumps({k: summary[k] for k in ("points", "feasible", "pareto")}, indent=2,
+                         allow_nan=False))
+    else:
+        print(describe(sweep_id, summary))
+    return 0
+
+
+@contextlib.contextmanager
+def _database(url: str | None, catalogue):
+    """A migrated, seeded database: ``url``, or a temporary SQLite file."""
+    from app.storage import migrate
+    from app.storage.database import make_engine, session_factory
+    from app.storage.seed import seed_safely
+
+    with contextlib.ExitStack() as stack:
+        if url is None:
+            url = f"sqlite:///{stack.enter_context(tempfile.TemporaryDirectory())}/sweep.db"
+        engine = make_engine(url)
+        stack.callback(engine.dispose)
+        migrate.upgrade(engine)
+        sessions = session_factory(engine)
+        seed_safely(sessions, catalogue)
+        yield sessions
+
+
+class ProgressBar:
+    """``[#####.....]  45.0 %  4,500,000 / 10,000,000 points  2.1 M/s  ETA 3 s`` on a
+    terminal (redrawn at most 10 times a second), else a line every 10 %."""
+
+    def __init__(self, stream, width: int = 30) -> None:
+        self.stream, self.width = stream, width
+        self.tty = hasattr(stream, "isatty") and stream.isatty()
+        self.last, self.decile = 0.0, -1
+
+    def __call__(self, done: int, total: int, clock: dict) -> None:
+        fraction = done / max(total, 1)
+        now = time.monotonic()
+        if self.tty and now - self.last < 0.1 and done < total:
+            return
+        if not self.tty and int(10 * fraction) == self.decile:
+            return
+        self.last, self.decile = now, int(10 * fraction)
+        filled = round(self.width * fraction)
+        rate, eta = clock.get("rate_points_per_s"), clock.get("eta_s")
+        text = (f"[{'#' * filled}{'.' * (self.width - filled)}] {100 * fraction:5.1f} %  "
+                f"{done:,} / {total:,} points" + (f"  {rate / 1e6:.2f} M/s" if rate else "")
+                + (f"  ETA {eta:.0f} s" if eta is not None else ""))
+        self.stream.write(("\r" + text) if self.tty else text + "\n")
+        self.stream.flush()
+
+    def close(self) -> None:
+        if self.tty and self.last:
+            self.stream.write("\n")
+            self.stream.flush()
+
+
+def describe(sweep_id: int, summary: dict) -> str:
+    """The summary as text: counts, skipped setups, the front and the best of each objective."""
+    from app.cli_render import fmt, table
+
+    objectives = summary["objectives"]
+    share = 100.0 * summary["feasible"] / max(summary["points"], 1)
+    lines = [(f"sweep {sweep_id}: {summary['points']:,} points, {summary['feasible']:,} feasible "
+              f"({share:.1f} %); {summary.get('rate_points_per_s') or 0:,.0f} points/s "
+              f"({summary.get('backend', '')})")]
+    if "missions" in summary:
+        m = summary["missions"]
+        lines.append(f"missions: {m['completed']:,} of {m['simulated']:,} flown to completion")
+    lines += [f"skipped {s}" for s in summary.get("skipped", [])]
+    headers = list(_CONFIGURATION) + list(objectives)
+
+    def rows(points):
+        return [[p[k] if isinstance(p[k], str) else fmt(p[k], 2) for k in headers] for p in points]
+
+    senses = ", ".join(f"{k} ({v})" for k, v in objectives.items())
+    lines += ["", f"Pareto front over {senses}: {len(summary['pareto'])} points",
+              table(headers, rows(summary["pareto"]))]
+    for name, points in summary.get("top_k", {}).items():
+        lines += ["", f"best {len(points)} by {name} ({objectives[name]})", table(headers, rows(points))]
+    return "\n".join(lines)
+
+
+def _report(args, catalogue) -> int:
+    from app.cli import CliError
+    from app.cli_render import fmt, table
+    from app.sweeps.report import mass_distribution, render
+
+    data = mass_distribution(catalogue)
+    if args.output:
+        suffix = Path(args.output).suffix.lower().lstrip(".")
+        if suffix not in ("svg", "png", "json"):
+            raise CliError("output: the file must end in .svg, .png or .json")
+        body = (json.dumps(data, indent=2).encode() if suffix == "json" else render(data, suffix))
+        Path(args.output).write_bytes(body)
+        return 0
+    if args.json:
+        print(json.dumps(data, indent=2, allow_nan=False))
+        return 0
+    for setup in data["setups"]:
+        for series in setup["series"]:
+            print(f"\n{setup['setup']}, {series['topology']} (TWR {data['twr']:g})")
+            print(table(["batteries", "capacity Ah", "payload kg", "take-off kg", "hover kW", "Ah/kW", "band"],
+                        [[p["batteries"], fmt(p["capacity_ah"], 0), fmt(p["payload_kg"], 1),
+                          fmt(p["max_takeoff_kg"], 1),
+                          fmt(p["hover_power_w"] and p["hover_power_w"] / 1000.0, 2),
+                          fmt(p["capacity_ratio_ah_per_kw"], 1), "*" if p["in_band"] else ""]
+                         for p in series["points"] if p["feasible"]]))
+    return 0

@@ -1,0 +1,113 @@
+"""Where chunks are computed: in this process, a local process pool, or a Dask cluster.
+
+Each backend's :meth:`results` is a generator of ChunkResults in the order they finish,
+with ``None`` ticks at least every TICK_S so the caller can stop it (closing the generator
+cancels what has not started). At most ``window`` chunks are in flight, so memory stays
+bounded whatever the size of the sweep.
+"""
+
+from __future__ import annotations
+
+import multiprocessing
+import os
+from collections.abc import Callable, Iterator
+
+from app.physics.errors import DomainError
+from app.sweeps.compute import ChunkResult, compute_chunk
+from app.sweeps.plan import SweepPlan
+
+TICK_S = 0.5
+DASK_SCHEDULER_ENV = "HEAVYLIFT_DASK_SCHEDULER"
+
+
+class InProcess:
+    name = "in-process"
+
+    def results(self, plan: SweepPlan, indices: list[int]) -> Iterator[ChunkResult | None]:
+        for index in indices:
+            yield compute_chunk(plan, index)
+
+
+class ProcessPool:
+    """``workers`` local processes (spawned: safe beside the server's threads)."""
+
+    name = "process pool"
+
+    def __init__(self, workers: int) -> None:
+        self.workers = workers
+
+    def results(self, plan: SweepPlan, indices: list[int]) -> Iterator[ChunkResult | None]:
+        from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
+
+        pool = ProcessPoolExecutor(self.workers, mp_context=multiprocessing.get_context("spawn"))
+        try:
+            yield from _windowed(lambda i: pool.submit(compute_chunk, plan, i), indices, 2 * self.workers,
+                                 lambda fs: wait(fs, TICK_S, FIRST_COMPLETED)[0])
+        finally:
+            pool.shutdown(wait=False, cancel_futures=True)
+
+
+class Dask:
+    """A Dask distributed scheduler at ``address`` (tcp://HOST:PORT); its workers need
+    heavylift installed. The plan is sent to every worker once."""
+
+    name = "dask"
+
+    def __init__(self, address: str) -> None:
+        self.address = address
+
+    def results(self, plan: SweepPlan, indices: list[int]) -> Iterator[ChunkResult | None]:
+        from distributed import Client, wait
+
+        try:
+            client = Client(self.address, timeout="10s", set_as_default=False)
+        except (OSError, TimeoutError) as error:
+            raise DomainError(f"cannot reach the Dask scheduler at {self.address}: {error}",
+                              field="scheduler") from None
+        try:
+            shared = client.scatter(plan, broadcast=True, hash=False)
+            window = 2 * max(1, sum(client.nthreads().values()))
+
+            def finished(futures):
+                try:
+                    with client.as_current():
+                        return wait(futures, timeout=TICK_S, return_when="FIRST_COMPLETED").done
+                except TimeoutError:
+                    return set()
+
+            yield from _windowed(lambda i: client.submit(compute_chunk, shared, i, pure=False),
+                                 indices, window, finished)
+        finally:
+            client.close()
+
+
+def _windowed(submit: Callable, indices: list[int], window: int,
+              finished: Callable) -> Iterator[ChunkResult | None]:
+    queue = iter(indices)
+    running: set = set()
+    try:
+        while True:
+            while len(running) < window and (index := next(queue, None)) is not None:
+                running.add(submit(index))
+            if not running:
+                return
+            done = finished(running)
+            running -= set(done)
+            if not done:
+                yield None
+            for future in done:
+                yield future.result()
+    finally:
+        for future in running:
+            future.cancel()
+
+
+def choose(scheduler: str | None, workers: int | None, chunks: int):
+    """Dask when a scheduler is given (or HEAVYLIFT_DASK_SCHEDULER), else a pool of
+    ``workers`` processes (None: one per CPU when there are chunks enough), else this process."""
+    scheduler = scheduler or os.environ.get(DASK_SCHEDULER_ENV)
+    if scheduler:
+        return Dask(scheduler)
+    if workers is None:
+        workers = min(os.cpu_count() or 1, chunks) if chunks >= 4 else 1
+    return ProcessPool(workers) if workers > 1 else InProcess()

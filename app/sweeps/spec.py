@@ -1,0 +1,278 @@
+"""A sweep spec from JSON: the axes of the design space, the objectives, an optional mission.
+
+Axis keys are named like the configuration fields and take a list or
+``{"start", "stop", "num"}`` (``numpy.linspace``, both ends included). Bad specs are refused
+here, before any work, with a DomainError naming the field: unknown keys, empty or repeated
+values, values out of range, unknown objectives, a space larger than the limit. Names
+(setups, batteries) are checked against a catalogue in :mod:`app.sweeps.plan`.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+from dataclasses import asdict, dataclass
+from typing import Any
+
+import numpy as np
+
+from app.physics import validation as check
+from app.physics.atmosphere import MAX_ALTITUDE_M
+from app.physics.configuration import DEFAULT_TWR, MAX_BATTERIES
+from app.physics.energy import CAPACITY_RATIO_BAND_AH_PER_KW, DEFAULT_DEPTH_OF_DISCHARGE
+from app.physics.errors import DomainError
+from app.physics.geometry import DEFAULT_ARM_LENGTH_M, MAX_TILT_DEG, TOPOLOGIES, topology_spec
+from app.physics.mission import mission_from_mapping, mission_preset, options_from_mapping
+
+OBJECTIVES = {
+    "payload_capacity_kg": "payload capacity",
+    "endurance_min": "hover endurance",
+    "total_kg": "take-off mass",
+    "hover_power_w": "hover power",
+}
+"""Metrics a sweep can optimise (each to "max" or "min")."""
+DEFAULT_OBJECTIVES = {"payload_capacity_kg": "max", "endurance_min": "max"}
+DEFAULT_TILT_DEG = 20.0
+"""Tilt of PTX6/PTX8 when the spec gives none (the section 4.1 simulation)."""
+DEFAULT_CHUNK_POINTS = 200_000
+DEFAULT_MISSION_CHUNK_POINTS = 64
+MAX_CHUNK_POINTS = 1_000_000
+MAX_TOP_K = 1000
+
+# Numeric axes: (low, high, unit) checked per value; battery_count must be whole.
+_NUMERIC_AXES = {
+    "battery_count": (1, MAX_BATTERIES, ""),
+    "tilt_deg": (0.0, MAX_TILT_DEG, "deg"),
+    "arm_length_m": (0.1, 5.0, "m"),
+    "payload_kg": (0.0, 1000.0, "kg"),
+    "twr": (1.0, 10.0, ""),
+    "altitude_m": (0.0, MAX_ALTITUDE_M, "m"),
+    "temperature_c": (-60.0, 60.0, "deg C"),
+}
+_NAME_AXES = ("topology", "setup", "battery")
+_SCALARS = ("equipment_kg", "depth_of_discharge", "capacity_band_ah_per_kw", "top_k",
+            "chunk_points", "objectives", "mission", "mission_options")
+KNOWN_KEYS = _NAME_AXES + tuple(_NUMERIC_AXES) + _SCALARS
+
+
+@dataclass(frozen=True)
+class SweepLimits:
+    """How large a sweep may be: grid points, and points with a mission simulated each."""
+
+    max_points: int = 200_000_000
+    max_mission_points: int = 20_000
+
+    @classmethod
+    def from_env(cls, environ: dict[str, str] | None = None) -> SweepLimits:
+        """HEAVYLIFT_SWEEP_MAX_POINTS and HEAVYLIFT_SWEEP_MAX_MISSION_POINTS, else defaults."""
+        env = os.environ if environ is None else environ
+        values = {}
+        for name in ("max_points", "max_mission_points"):
+            raw = env.get(f"HEAVYLIFT_SWEEP_{name.upper()}")
+            if raw:
+                values[name] = check.whole(raw, f"HEAVYLIFT_SWEEP_{name.upper()}")
+        return cls(**values)
+
+
+@dataclass(frozen=True)
+class SweepSpec:
+    """A validated, normalised spec. Name axes are None for "the whole catalogue";
+    ``tilt_deg`` applies to the tilted topologies only (planar ones are swept at 0);
+    ``temperature_c`` None means ISA."""
+
+    topology: tuple[str, ...]
+    setup: tuple[str, ...] | None
+    battery: tuple[str, ...] | None
+    battery_count: tuple[int, ...]
+    tilt_deg: tuple[float, ...]
+    arm_length_m: tuple[float, ...]
+    payload_kg: tuple[float, ...]
+    twr: tuple[float, ...]
+    altitude_m: tuple[float, ...]
+    temperature_c: tuple[float | None, ...]
+    objectives: tuple[tuple[str, str], ...]
+    equipment_kg: float = 0.0
+    depth_of_discharge: float = DEFAULT_DEPTH_OF_DISCHARGE
+    capacity_band_ah_per_kw: tuple[float, float] = CAPACITY_RATIO_BAND_AH_PER_KW
+    top_k: int = 10
+    chunk_points: int = DEFAULT_CHUNK_POINTS
+    mission: str | dict | None = None
+    mission_options: dict | None = None
+
+    @property
+    def layout_count(self) -> int:
+        """Layouts swept: tilted topologies once per tilt, planar ones once; per arm length."""
+        per_arm = sum(len(self.tilt_deg) if topology_spec(t).tilted else 1 for t in self.topology)
+        return per_arm * len(self.arm_length_m)
+
+    @property
+    def condition_count(self) -> int:
+        return len(self.twr) * len(self.altitude_m) * len(self.temperature_c)
+
+    def points(self, setups: int, batteries: int) -> int:
+        """Grid points with ``setups`` and ``batteries`` resolved."""
+        return (self.condition_count * self.layout_count * setups * batteries
+                * len(self.battery_count) * len(self.payload_kg))
+
+    def to_dict(self) -> dict:
+        """Plain JSON (what is stored); :meth:`from_mapping` reads it back unchanged."""
+        values = asdict(self)
+        values["objectives"] = dict(self.objectives)
+        return {k: (list(v) if isinstance(v, tuple) else v) for k, v in values.items()
+                if v is not None}
+
+    @classmethod
+    def from_mapping(cls, values: Any, limits: SweepLimits | None = None) -> SweepSpec:
+        """Validate and normalise a JSON object; ``limits`` also bounds every range's num."""
+        if not isinstance(values, dict):
+            raise DomainError("a sweep spec must be a JSON object", field="spec")
+        unknown = sorted(set(values) - set(KNOWN_KEYS))
+        if unknown:
+            raise DomainError(f"unknown key; known keys: {', '.join(KNOWN_KEYS)}", field=unknown[0])
+        limits = limits or SweepLimits()
+        names = {key: _names(values.get(key), key) for key in _NAME_AXES}
+        topology = tuple(topology_spec(t).name for t in names["topology"] or TOPOLOGIES)
+        if len(set(topology)) != len(topology):
+            raise DomainError("repeats a topology", field="topology")
+        defaults = {"battery_count": [1], "tilt_deg": [DEFAULT_TILT_DEG],
+                    "arm_length_m": [DEFAULT_ARM_LENGTH_M], "payload_kg": [0.0], "twr": [DEFAULT_TWR],
+                    "altitude_m": [0.0], "temperature_c": None}
+        axes = {key: _axis(values.get(key, defaults[key]), key, limits.max_points)
+                for key in _NUMERIC_AXES}
+        mission = values.get("mission")
+        spec = cls(
+            topology=topology,
+            setup=names["setup"],
+            battery=names["battery"],
+            battery_count=tuple(int(v) for v in axes["battery_count"]),
+            tilt_deg=axes["tilt_deg"],
+            arm_length_m=axes["arm_length_m"],
+            payload_kg=axes["payload_kg"],
+            twr=axes["twr"],
+            altitude_m=axes["altitude_m"],
+            temperature_c=axes["temperature_c"] or (None,),
+            objectives=_objectives(values.get("objectives", DEFAULT_OBJECTIVES)),
+            equipment_kg=check.in_range(values.get("equipment_kg", 0.0), "equipment_kg", 0.0, 1000.0),
+            depth_of_discharge=check.in_range(values.get("depth_of_discharge", DEFAULT_DEPTH_OF_DISCHARGE),
+                                              "depth_of_discharge", 0.05, 1.0),
+            capacity_band_ah_per_kw=_band(values.get("capacity_band_ah_per_kw", CAPACITY_RATIO_BAND_AH_PER_KW)),
+            top_k=check.whole(values.get("top_k", 10), "top_k", minimum=0),
+            chunk_points=check.whole(values.get("chunk_points", DEFAULT_MISSION_CHUNK_POINTS if mission
+                                                else DEFAULT_CHUNK_POINTS), "chunk_points"),
+            mission=mission,
+            mission_options=values.get("mission_options"),
+        )
+        if spec.top_k > MAX_TOP_K:
+            raise DomainError(f"must be at most {MAX_TOP_K}", field="top_k")
+        if spec.chunk_points > MAX_CHUNK_POINTS:
+            raise DomainError(f"must be at most {MAX_CHUNK_POINTS:,}", field="chunk_points")
+        mission_and_options(spec)  # refuses a bad mission now, not on a worker
+        return spec
+
+
+def mission_and_options(spec: SweepSpec):
+    """(Mission, SimulationOptions) of the spec, or (None, None) without a mission.
+
+    ``mission`` is a preset name or a mission object (app.physics.mission_from_mapping);
+    ``mission_options`` replace the preset's options. A preset's inertia is the paper
+    aircraft's, so it is dropped: every swept configuration gets its own.
+    """
+    if spec.mission is None:
+        if spec.mission_options is not None:
+            raise DomainError("mission_options need a mission", field="mission_options")
+        return None, None
+    if isinstance(spec.mission, str):
+        preset = mission_preset(spec.mission)
+        mission, options = preset.mission, options_from_mapping({})
+    elif isinstance(spec.mission, dict):
+        mission, options = mission_from_mapping(spec.mission), options_from_mapping({})
+    else:
+        raise DomainError("a preset name or a mission object", field="mission")
+    if spec.mission_options is not None:
+        if not isinstance(spec.mission_options, dict):
+            raise DomainError("expected an object of simulation options", field="mission_options")
+        options = options_from_mapping(spec.mission_options)
+    return mission, options
+
+
+def _names(value: Any, field: str) -> tuple[str, ...] | None:
+    if value is None:
+        return None
+    if not isinstance(value, list) or not all(isinstance(v, str) for v in value):
+        raise DomainError("expected a list of names", field=field)
+    if not value:
+        raise DomainError("is empty: give at least one name, or leave it out for all", field=field)
+    return tuple(value)
+
+
+def _axis(value: Any, field: str, max_points: int) -> tuple:
+    """A list, or {"start", "stop", "num"}, checked value by value."""
+    if value is None:
+        return ()
+    if isinstance(value, dict):
+        value = _linspace(value, field, max_points)
+    elif not isinstance(value, list):
+        raise DomainError('expected a list or {"start", "stop", "num"}', field=field)
+    if not value:
+        raise DomainError("is empty: give at least one value", field=field)
+    if len(value) > max_points:
+        raise DomainError(f"has {len(value):,} values, more than the {max_points:,} points allowed",
+                          field=field)
+    low, high, unit = _NUMERIC_AXES[field]
+    whole = field == "battery_count"
+    out = []
+    for i, v in enumerate(value):
+        where = f"{field}[{i}]"
+        if v is None and field == "temperature_c":  # ISA at the altitude
+            out.append(None)
+            continue
+        number = check.whole(v, where, minimum=low) if whole else check.finite(v, where)
+        out.append(check.in_range(number, where, low, high, unit))
+    if len(set(out)) != len(out):
+        raise DomainError("repeats a value", field=field)
+    return tuple(int(v) for v in out) if whole else tuple(out)
+
+
+def _linspace(value: dict, field: str, max_points: int) -> list[float]:
+    extra = sorted(set(value) - {"start", "stop", "num"})
+    if extra or not {"start", "stop", "num"} <= set(value):
+        raise DomainError('a range is {"start", "stop", "num"}', field=f"{field}.{extra[0]}" if extra else field)
+    start = check.finite(value["start"], f"{field}.start")
+    stop = check.finite(value["stop"], f"{field}.stop")
+    num = check.whole(value["num"], f"{field}.num", minimum=0)
+    if num == 0:
+        raise DomainError("is 0: the range is empty", field=f"{field}.num")
+    if num > max_points:
+        raise DomainError(f"{num:,} values are more than the {max_points:,} points allowed",
+                          field=f"{field}.num")
+    values = np.linspace(start, stop, num).tolist()
+    if field == "battery_count":  # whole counts only: a range like 1..4 in 4 steps
+        rounded = [round(v) for v in values]
+        if any(not math.isclose(v, r, abs_tol=1e-9) for v, r in zip(values, rounded)):
+            raise DomainError("the range must step by whole batteries", field=field)
+        values = rounded
+    return values
+
+
+def _objectives(value: Any) -> tuple[tuple[str, str], ...]:
+    if not isinstance(value, dict) or not value:
+        raise DomainError(f"give at least one of {', '.join(OBJECTIVES)} as \"max\" or \"min\"",
+                          field="objectives")
+    out = []
+    for name, sense in value.items():
+        if name not in OBJECTIVES:
+            raise DomainError(f"unknown objective; known: {', '.join(OBJECTIVES)}",
+                              field=f"objectives.{name}")
+        if sense not in ("max", "min"):
+            raise DomainError('must be "max" or "min"', field=f"objectives.{name}")
+        out.append((name, sense))
+    return tuple(out)
+
+
+def _band(value: Any) -> tuple[float, float]:
+    if not isinstance(value, (list, tuple)) or len(value) != 2:
+        raise DomainError("expected [low, high] in Ah/kW", field="capacity_band_ah_per_kw")
+    low, high = (check.positive(v, "capacity_band_ah_per_kw") for v in value)
+    if low >= high:
+        raise DomainError("the lower end must be below the upper end", field="capacity_band_ah_per_kw")
+    return low, high

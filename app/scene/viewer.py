@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import logging
 import socket
+from collections import deque
 import threading
 import time
 from collections.abc import Callable
@@ -65,7 +66,9 @@ class SceneHub:
         self.server = viser.ViserServer(host="127.0.0.1", port=self.port, verbose=False)
         self.server.gui.configure_theme(control_layout="fixed", show_logo=False)
         self.server.on_client_connect(self._connected)
-        self.update_ms: list[float] = []  # time from a panel change to a redrawn scene
+        # time from a panel change to a redrawn scene, the latest few (a long-running server
+        # must not grow a list per keystroke)
+        self.update_ms: deque[float] = deque(maxlen=200)
 
     def stop(self) -> None:
         self.server.stop()
